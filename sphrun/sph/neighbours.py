@@ -28,6 +28,8 @@ O(N²) twin the tests compare against.
 
 from __future__ import annotations
 
+from dataclasses import dataclass
+
 import numpy as np
 from numba import njit, prange
 
@@ -62,8 +64,12 @@ def _bin(x, use, cell, lo, nc):
 
 
 @njit(cache=True, parallel=True)
-def _search(x, reach, part, use_i, use_j, n_real, cont, skin, cell, lo, nc, start, order, nbr, cnt):
-    """Fill ``nbr[i, :cnt[i]]`` for real particles; returns the largest count (may exceed the width)."""
+def _search(x, reach, part, use_i, use_j, n_real, cont, skin, cell, lo, nc, start, order, nbr, cnt, slab):
+    """Fill ``nbr[i, :cnt[i]]`` for real particles; returns the largest count (may exceed the width).
+
+    ``slab`` empty: full lists; else half lists (pair kept in the row of the earlier slab, within a
+    slab of the lower index; ghosts j >= n_real always kept)."""
+    half = len(slab) > 0
     width = nbr.shape[1]
     worst = 0
     counts = np.zeros(n_real, dtype=np.int64)
@@ -80,6 +86,8 @@ def _search(x, reach, part, use_i, use_j, n_real, cont, skin, cell, lo, nc, star
                         for a in range(start[k], start[k + 1]):
                             j = order[a]
                             if j == i or not use_j[j]:
+                                continue
+                            if half and j < n_real and (slab[j] < slab[i] or (slab[j] == slab[i] and j < i)):
                                 continue
                             if cont == 1 and part[j] != part[i]:
                                 continue
@@ -101,17 +109,63 @@ def _search(x, reach, part, use_i, use_j, n_real, cont, skin, cell, lo, nc, star
     return worst
 
 
+@dataclass
+class HalfLists:
+    """Half neighbour lists and the slab colouring of :mod:`sphrun.sph.pairs`.
+
+    ``nbr[i, :cnt[i]]`` the kept neighbours of real particle i; ``order`` the real particles sorted
+    by slab (stable, so by index within a slab), ``sstart[s]:sstart[s + 1]`` the run of slab s in
+    ``order``; ``axis`` the slab axis, ``cell`` the slab thickness (≥ every listed pair distance).
+    """
+
+    nbr: np.ndarray
+    cnt: np.ndarray
+    order: np.ndarray
+    sstart: np.ndarray
+    axis: int
+    cell: float
+
+
+def _cell_size(reach: np.ndarray, use: np.ndarray, skin: float) -> float:
+    return float(max(reach[use].max() if use.any() else 1.0, 1e-300) + skin)
+
+
+def half_lists(x: np.ndarray, reach: np.ndarray, part: np.ndarray, use: np.ndarray, n_real: int, cont: int,
+               skin: float, width: int) -> HalfLists:
+    """Half lists of the real particles (each pair once; ghosts only as neighbours) with their slabs.
+
+    Slabs are one search cell thick along the longest extent of the interacting real particles, so
+    every listed pair joins the same or the next slab (the colouring of :mod:`sphrun.sph.pairs`).
+    """
+    cell = _cell_size(reach, use, skin)
+    ur = use[:n_real]
+    if n_real and ur.any():
+        xr = x[:n_real][ur]
+        ext = xr.max(axis=0) - xr.min(axis=0)
+        axis = int(np.argmax(ext))
+        lo = float(xr[:, axis].min())
+        slab = np.maximum(((x[:n_real, axis] - lo) / cell).astype(np.int64), 0)
+    else:
+        axis, slab = 0, np.zeros(n_real, dtype=np.int64)
+    order = np.argsort(slab, kind="stable").astype(np.int64)
+    nsl = int(slab.max()) + 1 if n_real else 0
+    sstart = np.searchsorted(slab[order], np.arange(nsl + 1)).astype(np.int64)
+    nbr, cnt = search(x, reach, part, use, n_real, cont, skin, width, slab=slab if n_real else None)
+    return HalfLists(nbr, cnt, order, sstart, axis, cell)
+
+
 def search(x: np.ndarray, reach: np.ndarray, part: np.ndarray, use: np.ndarray, n_real: int, cont: int,
-           skin: float, width: int) -> tuple[np.ndarray, np.ndarray]:
+           skin: float, width: int, slab: np.ndarray | None = None) -> tuple[np.ndarray, np.ndarray]:
     """Neighbour lists of the first ``n_real`` particles among all of ``x`` (real + ghosts).
 
     ``reach`` = κ·h per particle; returns (nbr (n_real, width'), cnt (n_real,)) with width' ≥ width
-    grown as needed.
+    grown as needed. With ``slab`` (per real particle) the lists are half lists (see :func:`_search`).
     """
     n = len(x)
     if n == 0 or n_real == 0:
         return np.zeros((n_real, max(width, 1)), dtype=np.int32), np.zeros(n_real, dtype=np.int32)
-    cell = float(max(reach[use].max() if use.any() else 1.0, 1e-300) + skin)
+    slab_arr = np.zeros(0, dtype=np.int64) if slab is None else np.ascontiguousarray(slab, dtype=np.int64)
+    cell = _cell_size(reach, use, skin)
     if use.any():
         lo = x[use].min(axis=0) - 1e-9 * cell
         hi = x[use].max(axis=0)
@@ -126,7 +180,8 @@ def search(x: np.ndarray, reach: np.ndarray, part: np.ndarray, use: np.ndarray, 
     while True:
         nbr = np.empty((n_real, width), dtype=np.int32)
         cnt = np.zeros(n_real, dtype=np.int32)
-        worst = _search(x, reach, part, use_i, use, n_real, cont, skin, cell, lo, nc, start, order, nbr, cnt)
+        worst = _search(x, reach, part, use_i, use, n_real, cont, skin, cell, lo, nc, start, order, nbr, cnt,
+                        slab_arr)
         if worst <= width:
             if width > 2 * worst + 16:  # NMNEIGH was generous: keep the memory O(actual neighbours)
                 nbr = np.ascontiguousarray(nbr[:, :int(worst * 1.25) + 8])

@@ -1,5 +1,9 @@
 """SPH pair loops of CONTROL_SPH FORM 0, 1, 2, 3, 5 and 6, gather form (sphrun.sph.forms).
 
+These loops visit every pair twice (each particle gathers over its full list); they define the
+equations and are the independent twin the tests compare the solver's half-list passes
+(:mod:`sphrun.sph.pairs`, each pair once) with.
+
 Notation (sph-theory §1, §3): x_ij = x_i − x_j, r = |x_ij|, v_ij = v_i − v_j, V_j = m_j/ρ_j; stress
 σ = s − p I (tension positive); each particle has its own h and kernel. Every kernel gradient is
 radial, ∇_iW_ij = g x_ij with g = (dW/dr)/r ≤ 0. The forms share these loops; they differ only in
@@ -67,6 +71,42 @@ def _own_g(kid, h, i, j, r, symmetric):
     return dw(kid[i], r, h[i], 3) / r
 
 
+@njit(cache=True)
+def guarded_inverse(m00, m11, m22, m01, m02, m12, nc, min_nbr, cond_max, B, i):
+    """B[i] = M⁻¹ of the symmetric M (six components), or I with status 1 (fewer than ``min_nbr``
+    contributing neighbours), 2 (det M ≤ 0) or 3 (Frobenius condition number > ``cond_max``)."""
+    c00 = m11 * m22 - m12 * m12
+    c01 = m02 * m12 - m01 * m22
+    c02 = m01 * m12 - m11 * m02
+    c11 = m00 * m22 - m02 * m02
+    c12 = m01 * m02 - m00 * m12
+    c22 = m00 * m11 - m01 * m01
+    det = m00 * c00 + m01 * c01 + m02 * c02
+    st = 0
+    if nc < min_nbr:
+        st = 1
+    elif not det > 0.0:
+        st = 2
+    else:
+        nm = m00 * m00 + m11 * m11 + m22 * m22 + 2.0 * (m01 * m01 + m02 * m02 + m12 * m12)
+        ni = (c00 * c00 + c11 * c11 + c22 * c22 + 2.0 * (c01 * c01 + c02 * c02 + c12 * c12)) / (det * det)
+        if not np.sqrt(nm * ni) <= cond_max:
+            st = 3
+    if st == 0:
+        d = 1.0 / det
+        B[i, 0, 0] = c00 * d
+        B[i, 1, 1] = c11 * d
+        B[i, 2, 2] = c22 * d
+        B[i, 0, 1] = B[i, 1, 0] = c01 * d
+        B[i, 0, 2] = B[i, 2, 0] = c02 * d
+        B[i, 1, 2] = B[i, 2, 1] = c12 * d
+    else:
+        for a in range(3):
+            for b in range(3):
+                B[i, a, b] = 1.0 if a == b else 0.0
+    return st
+
+
 @njit(cache=True, parallel=True)
 def renormalisation(n_real, x, m, rho, h, kid, interact, nbr, cnt, symmetric, fluid, min_nbr, cond_max, B,
                     status):
@@ -101,37 +141,7 @@ def renormalisation(n_real, x, m, rho, h, kid, interact, nbr, cnt, symmetric, fl
                 m02 -= f * dx * dz
                 m12 -= f * dy * dz
                 nc += 1
-        # cofactors of the symmetric matrix
-        c00 = m11 * m22 - m12 * m12
-        c01 = m02 * m12 - m01 * m22
-        c02 = m01 * m12 - m11 * m02
-        c11 = m00 * m22 - m02 * m02
-        c12 = m01 * m02 - m00 * m12
-        c22 = m00 * m11 - m01 * m01
-        det = m00 * c00 + m01 * c01 + m02 * c02
-        st = 0
-        if nc < min_nbr:
-            st = 1
-        elif not det > 0.0:
-            st = 2
-        else:
-            nm = m00 * m00 + m11 * m11 + m22 * m22 + 2.0 * (m01 * m01 + m02 * m02 + m12 * m12)
-            ni = (c00 * c00 + c11 * c11 + c22 * c22 + 2.0 * (c01 * c01 + c02 * c02 + c12 * c12)) / (det * det)
-            if not np.sqrt(nm * ni) <= cond_max:
-                st = 3
-        status[i] = st
-        if st == 0:
-            d = 1.0 / det
-            B[i, 0, 0] = c00 * d
-            B[i, 1, 1] = c11 * d
-            B[i, 2, 2] = c22 * d
-            B[i, 0, 1] = B[i, 1, 0] = c01 * d
-            B[i, 0, 2] = B[i, 2, 0] = c02 * d
-            B[i, 1, 2] = B[i, 2, 1] = c12 * d
-        else:
-            for a in range(3):
-                for b in range(3):
-                    B[i, a, b] = 1.0 if a == b else 0.0
+        status[i] = guarded_inverse(m00, m11, m22, m01, m02, m12, nc, min_nbr, cond_max, B, i)
 
 
 @njit(cache=True, parallel=True)
