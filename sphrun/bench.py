@@ -60,17 +60,24 @@ def compile_and_startup() -> tuple[float, float]:
 
 
 def state_bytes(run) -> int:
-    """Bytes of the solver's per-particle arrays (state, scratch, neighbour lists)."""
+    """Bytes of the solver's per-particle arrays: state, scratch, the neighbour lists (all their
+    entries), the skin cache and the packed table of a pair pass (allocated per pass)."""
     import numpy as np
+
+    from .sph import pairs
 
     total = 0
     seen = set()
-    for obj in (run, run.state):
+    for obj in (run, run.state, run.lists, run.cache):
+        if obj is None:
+            continue
         for v in vars(obj).values():
-            if isinstance(v, np.ndarray) and id(v) not in seen and v.ndim >= 1 and len(v) == run.n:
+            if isinstance(v, np.ndarray) and id(v) not in seen and v.ndim >= 1 and (
+                    len(v) in (run.n, run.n + 1) or obj is run.lists):
                 seen.add(id(v))
                 total += v.nbytes
-    return total
+    ncol = pairs.NCOL_AS if run.model.control.as_eps > 0 else pairs.NCOL
+    return total + 8 * ncol * run.n
 
 
 def run_case(name: str, sets: list[str], cycles: int) -> dict:

@@ -1,12 +1,13 @@
 """``sphrun validate``: run the validation cases and write ``validation/report.md``.
 
-A case (``validation/cases/NAME.yaml``) names its runs (deck + ``--set`` overrides), a reference
-(one of its runs, a stored reference, or ``reference_values`` given in the case: an exact solution or
-an experiment, with their source), the quantities of the table and optional tolerances (maximum
-|error| in percent per quantity, reported as PASS/FAIL). Runs go to ``validation/runs/CASE/RUN/``
-(not committed); ``--reuse`` keeps runs that already finished. ``--store`` writes each run's metrics
-to ``validation/references/CASE_RUN.json`` with provenance (command, sphrun version, deck digest,
-date), so later comparisons and ``sphrun compare --ref CASE_RUN`` need no rerun.
+A case (``validation/cases/NAME.yaml``) names its runs (a deck or a deck generator, :func:`deck_of`;
+``--set`` overrides), a reference (one of its runs, a stored reference, or ``reference_values`` given
+in the case: an exact solution or an experiment, with their source), the quantities of the table
+and optional tolerances (maximum |error| in percent per quantity, reported as PASS/FAIL). Runs go
+to ``validation/runs/CASE/RUN/`` (not committed); ``--reuse`` keeps runs that already finished.
+``--store`` writes each run's metrics to ``validation/references/CASE_RUN.json`` with provenance
+(command, sphrun version, deck digest, date), so later comparisons and ``sphrun compare --ref
+CASE_RUN`` need no rerun.
 
 The report has, per case, the table in the paper's shape (rows runs, columns quantities, an
 ``Er. [%]`` line against the reference, and for the Taylor bar the paper's LS-DYNA values as separate
@@ -56,6 +57,35 @@ def _finished(run_dir: Path) -> bool:
     return meta.exists() and json.loads(meta.read_text()).get("stop_reason") in ("endtim", "endcyc")
 
 
+def deck_of(case: dict, name: str, runs_dir: Path = RUNS) -> Path:
+    """The deck of a run: ``deck`` (relative to the repository), or the one a generator writes.
+
+    ``generate: [SCRIPT, ARG ...]`` (SCRIPT relative to the repository) runs ``python SCRIPT DECK ARG
+    ...`` with DECK = ``RUNS/CASE/NAME.k`` (next to the run's directory), e.g.
+    ``validation/cases/tensile_block.py``; the generated deck is not committed, it is rewritten on
+    every run of the case.
+    """
+    import subprocess
+    import sys
+
+    spec = case["runs"][name]
+    if "generate" not in spec:
+        return ROOT / spec["deck"]
+    script, *args = [str(a) for a in spec["generate"]]
+    deck = runs_dir / case["name"] / f"{name}.k"
+    deck.parent.mkdir(parents=True, exist_ok=True)
+    res = subprocess.run([sys.executable, str(ROOT / script), str(deck), *args], capture_output=True, text=True)
+    if res.returncode != 0:
+        last = (res.stderr.strip().splitlines() or [f"exit code {res.returncode}"])[-1]
+        raise DeckError(f"deck generator {script} failed: {last}",
+                        Where(script), expected="a generator that writes the deck given as its first argument")
+    return deck
+
+
+def _deck_label(spec: dict) -> str:
+    return spec["deck"] if "deck" in spec else " ".join(str(a) for a in spec["generate"])
+
+
 def run_case(case: dict, runs_dir: Path = RUNS, reuse: bool = False, log=print) -> dict[str, Path]:
     from . import api
 
@@ -63,9 +93,9 @@ def run_case(case: dict, runs_dir: Path = RUNS, reuse: bool = False, log=print) 
     for name, spec in case["runs"].items():
         d = runs_dir / case["name"] / name
         if not (reuse and _finished(d)):
-            log(f"[{case['name']}] running {name}: {spec['deck']} {' '.join(spec.get('set', []))}")
-            api.run(ROOT / spec["deck"], d, spec.get("set", []), fields=spec.get("fields", True), overwrite=True,
-                    command=f"sphrun validate {case['name']}")
+            log(f"[{case['name']}] running {name}: {_deck_label(spec)} {' '.join(spec.get('set', []))}")
+            api.run(deck_of(case, name, runs_dir), d, spec.get("set", []), fields=spec.get("fields", True),
+                    overwrite=True, command=f"sphrun validate {case['name']}")
         out[name] = d
     return out
 
@@ -77,7 +107,7 @@ def store(case: dict, run_dirs: dict[str, Path]) -> list[Path]:
         meta = json.loads((d / "run.json").read_text())
         spec = case["runs"][name]
         doc = {"meta": {"label": f"{case['name']}/{name}", "command": f"sphrun validate {case['name']} --store",
-                        "deck": spec["deck"], "overrides": spec.get("set", []), "sphrun_version": __version__,
+                        "deck": _deck_label(spec), "overrides": spec.get("set", []), "sphrun_version": __version__,
                         "deck_digest": meta.get("deck_digest"), "date": datetime.date.today().isoformat(),
                         "cycles": meta.get("cycles"), "wall_s": meta.get("wall_s"), "threads": meta.get("threads")},
                "values": metrics.run_metrics(d)}
@@ -175,16 +205,11 @@ def _deformed(case: dict, run_dirs: dict[str, Path], t: float, plt, figs: Path):
 
     panels = []
     for name, d in run_dirs.items():
-        pvd = d / "d3plot.pvd"
-        if not pvd.exists():
-            continue
-        import re
-
-        states = [(float(a), b) for a, b in re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())]
+        states = metrics.field_states(d)
         if not states:
             continue
         tt, f = min(states, key=lambda s: abs(s[0] - t))
-        panels.append((name, tt, meshio.read(d / f)))
+        panels.append((name, tt, meshio.read(f)))
     if not panels:
         return None
     fig, axes = plt.subplots(1, len(panels), figsize=(5 * len(panels), 3.5), squeeze=False)

@@ -9,7 +9,8 @@ for the solid parts (state at n: x^n, v^(n−½), σ^n, a^n):
 2. ``kick``: v^(n+½) = v^(n−½) + Δt^n a^n (start-up v^(½) = v^0 + ½Δt a^0);
 3. constraints on v^(n+½): ``spc`` (fixed dofs of ``*BOUNDARY_SPC``), then ``wall`` for every rigid
    wall (:func:`sphrun.contact.rigidwall.apply_wall` with contact thickness 0: nodes are points, the
-   impact-face nodes of the bar lie on the wall plane at t = 0);
+   impact-face nodes of the bar lie on the wall plane at t = 0; a moving wall solves its velocity
+   with the SPH particles and the nodes it tracks together, ``wall_points``);
 4. ``drift``: x^(n+1) = x^n + Δt v^(n+½);
 5. ``rate_pass``: L at x^(n+½) = x^(n+1) − ½Δt v^(n+½), bulk viscosity q^(n+½), σ^(n+1) by the shared
    material update per solid part (:func:`sphrun.materials.update`, Jaumann rate + return mapping;
@@ -43,7 +44,7 @@ import math
 import numpy as np
 
 from .. import materials
-from ..contact.rigidwall import apply_wall
+from ..contact.rigidwall import apply_wall, wall_point
 from ..errors import SolverError
 from . import hex8
 
@@ -257,6 +258,11 @@ class SolidParts:
                    np.asarray(w.point, dtype=np.float64), normal, w.fric, w.finite is not None, lvec, mvec,
                    lenl, lenm, dt, out)
 
+    def wall_points(self, w) -> tuple:
+        """The tracked nodes of ``w`` as a point set of :func:`sphrun.contact.rigidwall.moving_wall_step`
+        (contact thickness 0)."""
+        return (self.state.nx, self.vh, self.vold, self.mass, self.thick, self.node_active, w.nodes)
+
     def drift(self, dt: float) -> None:
         self.state.nx += dt * self.vh
 
@@ -265,12 +271,12 @@ class SolidParts:
         into it (the wall cancels that part in the next step; the same rule as for SPH particles)."""
         st = self.state
         np.add(self.vh, 0.5 * dt * st.na, out=st.nv)
-        for w in self.model.walls:
+        for j, w in enumerate(self.model.walls):
             k = w.nodes
             if not len(k) or not (w.birth <= st.t <= w.death):
                 continue
             n = np.asarray(w.normal, dtype=np.float64)
-            gap = (st.nx[k] - np.asarray(w.point, dtype=np.float64)) @ n
+            gap = (st.nx[k] - wall_point(w, st.walls[j])) @ n  # the current plane of a moving wall
             an = st.na[k] @ n
             sel = (gap <= self.gap_tol) & (an < 0.0)
             if sel.any():

@@ -148,12 +148,16 @@ class _Builder:
             self.note(f"SPH artificial viscosity (Monaghan): alpha = {alpha:g}, beta = {beta:g} (from {src})")
         kw.update(av_alpha=alpha, av_beta=beta)
         if ext is not None:
-            if ext["ASEPS"] > 0.0:
-                self.unsupported(ext, "ASEPS", "artificial stress (SPHRUN_CONTROL_SPH ASEPS > 0)")
-            if ext["XSPH"] > 0.0:
-                self.unsupported(ext, "XSPH", "XSPH velocity smoothing (SPHRUN_CONTROL_SPH XSPH > 0)")
-            kw.update(as_eps=0.0 if self.lenient else ext["ASEPS"], as_n=ext["ASN"],
-                      xsph=0.0 if self.lenient else ext["XSPH"])
+            if ext["ASEPS"] > 0.0 and has_sph:
+                self.note(f"SPH artificial stress (Monaghan 2000; Gray, Monaghan & Swift 2001): epsilon = "
+                          f"{ext['ASEPS']:g}, n = {ext['ASN']:g}, W(r)/W(particle spacing) with the pair's mean h; "
+                          "acts on tensile principal stresses only"
+                          + ("; WARNING: epsilon above 0.5 made the tensile test case unstable (ASEPS = 1: the "
+                             "energy ratio explodes); Gray et al. use 0.3" if ext["ASEPS"] > 0.5 else ""))
+            if ext["XSPH"] > 0.0 and has_sph:
+                self.note(f"XSPH (Monaghan 1989): particles move with v + {ext['XSPH']:g} sum_j m_j/rho_ij (v_j - v_i) "
+                          "W_ij; momentum and energies use v")
+            kw.update(as_eps=ext["ASEPS"], as_n=ext["ASN"], xsph=ext["XSPH"])
         hg = d.first("CONTROL_HOURGLASS")
         if hg is not None:
             kw.update(ihq=hg["IHQ"] or 1, qh=hg["QH"])
@@ -744,6 +748,40 @@ def _initial_velocities(deck, b, particles, nodes, node_set, part_entries, part_
         b.note(f"INITIAL_VELOCITY_GENERATION (line {e.where.line}): v = ({v[0]:g}, {v[1]:g}, {v[2]:g})"
                + (f" + {e['OMEGA']:g} n x (x - xc)" if e["OMEGA"] else "")
                + f" on {len(pi)} particles and {len(ni)} nodes")
+    # *INITIAL_VELOCITY_NODE last: a listed node keeps its own velocity over the set- and part-wide
+    # keywords above (LS-DYNA: the node-wise card wins over *INITIAL_VELOCITY for the listed nodes;
+    # over *INITIAL_VELOCITY_GENERATION it is sphrun's choice, the most specific definition wins).
+    p_of = {int(i): k for k, i in enumerate(particles.ids)}
+    n_of = {int(i): k for k, i in enumerate(nodes.ids)}
+    for e in deck.find("INITIAL_VELOCITY_NODE"):
+        n_p = n_n = n_rot = 0
+        for r, w in zip(e.rows, e.row_where):
+            nid, vx, vy, vz, vxr, vyr, vzr, icid = r
+            if icid:
+                what = f"a local coordinate system (ICID {icid}) for node {nid}"
+                if not b.lenient:
+                    raise ModelError(f"{what} is not implemented in sphrun", w, e.full_name, "ICID",
+                                     expected="ICID 0 (global axes) (or --lenient to ignore it)")
+                from ..log import warn
+
+                msg = f"{w}: {what} is not implemented; ignored, velocity taken in global axes (--lenient)"
+                warn(msg)
+                b.note(msg)
+            if nid in p_of:
+                particles.v[p_of[nid]] = (vx, vy, vz)
+                n_p += 1
+            elif nid in n_of:
+                nodes.v[n_of[nid]] = (vx, vy, vz)
+                n_n += 1
+            else:
+                raise ModelError(f"node {nid} is neither a particle nor an element node", w, e.full_name, "NID",
+                                 expected="the NID of an SPH particle or of a node of a hexahedron")
+            n_rot += bool(vxr or vyr or vzr)
+        b.note(f"INITIAL_VELOCITY_NODE (line {e.where.line}): own velocities of {n_p} particles and {n_n} nodes "
+               "(applied after INITIAL_VELOCITY and INITIAL_VELOCITY_GENERATION, so they take precedence)")
+        if n_rot:
+            b.note(f"INITIAL_VELOCITY_NODE (line {e.where.line}): VXR, VYR, VZR given for {n_rot} node(s): "
+                   "accepted, no effect (SPH particles and solid-element nodes have translational dofs only)")
 
 
 def _walls(deck, b, node_set, particles, nodes) -> list[Wall]:
@@ -777,8 +815,11 @@ def _walls(deck, b, node_set, particles, nodes) -> list[Wall]:
         moving = (e["MASS"], e["V0"]) if "MOVING" in e.options else None
         if moving is not None and not (moving[0] and moving[0] > 0):
             raise e.error("a moving wall needs MASS > 0", "MASS", cls=ModelError)
-        if moving is not None:
-            b.unsupported(e, "MASS", "a moving rigid wall (RIGIDWALL_PLANAR_MOVING)", ignorable=False)
+        if moving is not None:  # a free rigid body moving along n (sphrun.contact.rigidwall)
+            moving = (float(moving[0]), float(moving[1]))
+            b.note(f"RIGIDWALL_PLANAR_MOVING: the wall is a rigid body of MASS {moving[0]:g} moving along its "
+                   f"normal, initial velocity V0 {moving[1]:g} (positive towards the tracked body); its kinetic "
+                   "energy is part of the glstat kinetic energy, rwforc reports its displacement and velocity")
         wid = e["ID"] if "ID" in e.options else k
         walls.append(Wall(wid, tuple(tail), tuple(n), e["FRIC"], e["BIRTH"], e["DEATH"], pi, ni, finite, moving,
                           "FORCES" in e.options, e.get("TITLE", "")))

@@ -35,6 +35,16 @@ Choices (the reference leaves them open, §13):
   previous sample). Rigid-body stopper, spring/damper, joint, eroded hourglass and the ratio
   without eroded energy are not written (sphrun has none of them). System damping and sliding
   interface energies are written as 0.
+* glstat's kinetic energy includes the kinetic energy ½ M u² of moving rigid walls
+  (``*RIGIDWALL_PLANAR_MOVING``), so the total energy and the ratio balance the energy a free wall
+  takes up; their stonewall energy is the energy the contact dissipated (:mod:`sphrun.contact.rigidwall`).
+  The global velocities are those of the parts (a wall is not a part).
+* rwforc of a model with a moving rigid wall: two more columns after z-force (``%15.6E`` each,
+  columns 81-95 and 96-110; CSV ``n-displacement``, ``n-velocity``): the wall's displacement d along
+  its normal n at the sample time (the plane passes through T0 + d n) and its velocity along n
+  during the step that ends there (u^(n−½); positive along n, towards the body). A fixed wall of such
+  a model writes 0 in both. The reference's rwforc layout has no such columns (sphrun's choice);
+  models without a moving wall keep the reference layout exactly.
 * matsum: one entry per part (``mat.#`` = part id, as LS-DYNA's matsum is per part); the eroded
   energies are always written (sphrun always tracks them, and a file keeps one layout); solid
   parts get the ``hgeng``/``+mass`` line (followed by the newer revision's blank lines), SPH parts
@@ -54,7 +64,8 @@ CSV files: a header row of the LS-DYNA labels, one row per entity and sample, fl
 ``glstat.csv``: ``time,time step,kinetic energy,internal energy,hourglass energy,stonewall energy,
 total energy,total energy / initial energy`` then ``external work,eroded kinetic energy,eroded
 internal energy,global x velocity,global y velocity,global z velocity,number of nodes,number of
-elements,cycle``; ``rwforc.csv``: ``time,wall#,normal-force,x-force,y-force,z-force``;
+elements,cycle``; ``rwforc.csv``: ``time,wall#,normal-force,x-force,y-force,z-force`` (a model with a
+``RIGIDWALL_PLANAR_MOVING`` adds ``n-displacement,n-velocity``, see rwforc below);
 ``matsum.csv``: ``time,mat.#,inten,kinen,eroded_ie,eroded_ke,x-mom,y-mom,z-mom,x-rbv,y-rbv,z-rbv,
 hgeng,mass``; ``sphout.csv``: ``time,particle,mat,sig-xx..sig-zx,eps-xx..eps-zx,density,smooth,
 neigh,act,yield,effsg,state,epsp``.
@@ -389,12 +400,20 @@ class Nodout(HistoryFile):
 class Rwforc(HistoryFile):
     name = "rwforc"
     csv_columns = ("time", "wall#", "normal-force", "x-force", "y-force", "z-force")
+    MOVING_COLUMNS = ("n-displacement", "n-velocity")  # models with a RIGIDWALL_PLANAR_MOVING
+
+    def __init__(self, *a, **kw):
+        super().__init__(*a, **kw)
+        self.moving = any(w.moving is not None for w in self.model.walls)
+        if self.moving:
+            self.csv_columns = Rwforc.csv_columns + Rwforc.MOVING_COLUMNS
 
     def legend(self) -> str:
         return legend_text([(w.wid, w.title) for w in self.model.walls])
 
     def preamble(self) -> str:
-        return "\n\n    time       wall#   normal-force    x-force        y-force        z-force\n"
+        head = "\n\n    time       wall#   normal-force    x-force        y-force        z-force"
+        return head + ("    n-displacement     n-velocity\n" if self.moving else "\n")
 
     def format(self, state):
         by_id = {w.wid: w for w in (state.walls or [])}
@@ -405,8 +424,14 @@ class Rwforc(HistoryFile):
                 fn, f = 0.0, (0.0, 0.0, 0.0)
             else:
                 fn, f = float(ws.normal_force), tuple(float(c) for c in ws.force)
-            L.append("%12.5E%8d%15.6E%15.6E%15.6E%15.6E\n" % ((state.t, w.wid, fn) + f))
-            rows.append(",".join([csv_float(state.t), str(w.wid), csv_float(fn)] + [csv_float(c) for c in f]) + "\n")
+            line = "%12.5E%8d%15.6E%15.6E%15.6E%15.6E" % ((state.t, w.wid, fn) + f)
+            row = [csv_float(state.t), str(w.wid), csv_float(fn)] + [csv_float(c) for c in f]
+            if self.moving:  # a fixed wall of such a model: 0, 0 (it does not move)
+                dv = (float(ws.position), float(ws.velocity)) if ws is not None and w.moving is not None else (0.0, 0.0)
+                line += "%15.6E%15.6E" % dv
+                row += [csv_float(c) for c in dv]
+            L.append(line + "\n")
+            rows.append(",".join(row) + "\n")
         return "".join(L), rows
 
 

@@ -13,6 +13,19 @@ Definitions:
   glstat sample (``global x velocity``), i.e. the centre-of-mass velocity after separation.
 * **peak wall force**: the largest normal force.
 * **energy ratio**: ``total energy / initial energy`` of the last glstat sample, and its extremes.
+* **clumping** (SPH tensile instability, :func:`clumping`): for each particle the distance to its
+  nearest other particle divided by its initial spacing (the ``spacing`` point data),
+  r_i = d_i / Δp_i, over all particles or, with ``margin``, over those whose initial position
+  (point − displacement) lies at least ``margin`` spacings inside the bounding box of the initial SPH
+  positions (one margin for every face, or six: a symmetry plane is no free surface and may take 0).
+  Reported: ``nn_min`` (min r), ``nn_p01`` (1st percentile), ``nn_mean``, ``nn_cov`` (standard
+  deviation / mean of r), ``paired_fraction`` (r < 0.9), ``clumped_fraction`` (r < 0.5) and
+  ``count``. Neighbours are searched among all particles. On a lattice r = 1 everywhere; a smooth
+  deformation changes r by the strain (a tensile strain only increases the spacings); r < 0.5
+  means two particles came closer than half their initial spacing, clumping by any definition. The
+  Swegle pair of the cubic spline settles near the kernel's inflection q = 2/3, r ≈ (2/3) h/Δp
+  (0.8 at h = 1.2 Δp), hence ``paired_fraction`` (meaningful where the smooth strain is tensile or
+  small). ``clumping_history`` gives these per field state; ``run_metrics`` those of the final state.
 """
 
 from __future__ import annotations
@@ -95,7 +108,8 @@ def history(run: str | Path, name: str) -> dict[str, np.ndarray]:
 QUANTITIES = ("head_ux_max", "head_vx_max", "tail_ux_max", "tail_vx_max")
 UNITS = {"head_ux_max": "mm", "tail_ux_max": "mm", "head_vx_max": "mm/s", "tail_vx_max": "mm/s",
          "final_length": "mm", "face_diameter": "mm", "contact_duration": "s", "rebound_velocity": "mm/s",
-         "peak_wall_force": "N", "energy_ratio": "-", "peak_plastic_strain": "-"}
+         "peak_wall_force": "N", "energy_ratio": "-", "peak_plastic_strain": "-", "nn_min": "-", "nn_p01": "-",
+         "nn_mean": "-", "nn_cov": "-", "paired_fraction": "-", "clumped_fraction": "-"}
 
 
 def point_metrics(nodout: dict[str, np.ndarray], name: str) -> dict:
@@ -146,6 +160,79 @@ def shape_metrics(mesh) -> dict:
     return out
 
 
+# ------------------------------------------------------------------------------------------------
+# SPH tensile instability: pairing of particles (module docstring, "clumping")
+
+CLUMPED = 0.5  # r = d_nn / initial spacing below which a particle is clumped by any definition
+PAIRED = 0.9  # ... below which it has moved well inside the lattice spacing (see the module docstring)
+
+
+def clumping(x: np.ndarray, spacing: np.ndarray, select: np.ndarray | None = None) -> dict:
+    """Nearest-neighbour statistics r_i = d_i / spacing_i of the particles ``select`` (default all).
+
+    ``x`` (N, 3) positions, ``spacing`` (N,) initial spacings; d_i is the distance from particle i to
+    its nearest other particle among all N (:func:`sphrun.sph.smoothing.nearest_distance`).
+    """
+    from ..sph.smoothing import nearest_distance
+
+    x = np.asarray(x, dtype=float)
+    r = nearest_distance(x) / np.asarray(spacing, dtype=float)
+    if select is not None:
+        r = r[np.asarray(select)]
+    r = r[np.isfinite(r)]
+    if not len(r):
+        return {"count": 0}
+    mean = float(r.mean())
+    return {"count": int(len(r)), "nn_min": float(r.min()), "nn_p01": float(np.percentile(r, 1.0)),
+            "nn_mean": mean, "nn_cov": float(r.std() / mean) if mean > 0 else float("nan"),
+            "paired_fraction": float(np.count_nonzero(r < PAIRED) / len(r)),
+            "clumped_fraction": float(np.count_nonzero(r < CLUMPED) / len(r))}
+
+
+def interior(x0: np.ndarray, spacing: np.ndarray, margin=2.0) -> np.ndarray:
+    """Mask of the points whose initial position ``x0`` lies at least ``margin`` spacings inside the
+    bounding box of ``x0``: one number for every face, or six (x min, x max, y min, y max, z min, z max;
+    0 keeps a face's particles, e.g. on a symmetry plane)."""
+    x0 = np.asarray(x0, dtype=float)
+    lo, hi = x0.min(axis=0), x0.max(axis=0)
+    mg = np.broadcast_to(np.asarray(margin, dtype=float), (6,))  # one margin, or one per face
+    sp = np.asarray(spacing, dtype=float)[:, None]
+    tol = 1e-9 * sp
+    return np.all((x0 >= lo + mg[0::2] * sp - tol) & (x0 <= hi - mg[1::2] * sp + tol), axis=1)
+
+
+def mesh_clumping(mesh, margin=0.0) -> dict:
+    """:func:`clumping` of the SPH points of one field state (meshio Mesh written by sphrun.output.fields)."""
+    sp = np.asarray(mesh.point_data.get("spacing", np.full(len(mesh.points), np.nan)), dtype=float)
+    sph = np.isfinite(sp)
+    if "active" in mesh.point_data:
+        sph &= np.asarray(mesh.point_data["active"], dtype=float) > 0
+    if not sph.any():
+        return {"count": 0}
+    x = np.asarray(mesh.points, dtype=float)[sph]
+    x0 = x - np.asarray(mesh.point_data["displacement"], dtype=float)[sph]
+    return clumping(x, sp[sph], interior(x0, sp[sph], margin))
+
+
+def field_states(run: str | Path) -> list[tuple[float, Path]]:
+    """(time, file) of every field state of a run, from ``d3plot.pvd``, in time order."""
+    import re
+
+    run = Path(run)
+    pvd = run / "d3plot.pvd"
+    if not pvd.exists():
+        return []
+    states = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())
+    return sorted((float(t), run / f) for t, f in states)
+
+
+def clumping_history(run: str | Path, margin=0.0) -> list[dict]:
+    """:func:`mesh_clumping` of every field state of a run: a list of dicts with ``time`` first."""
+    import meshio
+
+    return [{"time": t, **mesh_clumping(meshio.read(f), margin)} for t, f in field_states(run)]
+
+
 def run_metrics(run: str | Path) -> dict:
     """Every metric of a run directory that its files allow (see the module docstring)."""
     run = Path(run)
@@ -164,4 +251,7 @@ def run_metrics(run: str | Path) -> dict:
     mesh = final_state(run)
     if mesh is not None:
         out.update(shape_metrics(mesh))
+        c = mesh_clumping(mesh)
+        if c.get("count"):
+            out.update({k: v for k, v in c.items() if k != "count"})
     return out

@@ -39,13 +39,13 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import kernels, materials
-from ..contact.rigidwall import apply_wall
+from ..contact.rigidwall import apply_wall, moving_wall_step, wall_kinetic_energy, wall_point
 from ..contact.symmetry import build_ghosts, refresh_ghosts
 from ..errors import SolverError
 from ..model.model import SOLID, SPH, Model
-from ..sph.neighbours import NeighbourCache, search
-from ..sph import forms
-from ..sph.rates import neighbour_counts, pair_forces, pair_velocity_gradient, renormalisation
+from ..sph.neighbours import NeighbourCache, half_lists
+from ..sph import forms, pairs
+from . import steps
 from .state import PartSums, State, WallState
 
 _NO_B = np.zeros((1, 3, 3))  # placeholder B of the forms without renormalisation (never read)
@@ -130,13 +130,18 @@ class SPHRun:
             self.temp[p.start:p.stop] = materials.initial_temperature(p.material.kind, props)
         self.L = np.zeros((n, 3, 3))
         self.heat = np.zeros(n)
+        self._w_old = np.zeros(n)
         self.c = np.zeros(n)
         h_ref = float(self.h0[self.h0 > 0].min()) if n and (self.h0 > 0).any() else 1.0
         self.skin = 0.15 * h_ref  # Verlet skin (see NeighbourCache): exact lists, fewer rebuilds
         self.cache = NeighbourCache(c.ncbs, self.skin)
         self.width = max(int(c.nmneigh), 8)
-        self.nbr = np.zeros((n, self.width), dtype=np.int32)
-        self.cnt = np.zeros(n, dtype=np.int32)
+        self.lists = None  # sph.neighbours.HalfLists (each pair once, slab colouring)
+        self.spacing = P.spacing.copy()
+        self._R = np.zeros((n, 6)) if c.as_eps > 0 else np.zeros((0, 6))  # artificial stress
+        self._M = np.zeros((n, 6)) if forms.spec(c.form).renormalise else np.zeros((0, 6))
+        self._nc = np.zeros(n, dtype=np.int64)
+        self.xsph_dv = np.zeros((n, 3)) if c.xsph > 0 else np.zeros((0, 3))
         self.ghost_src = np.zeros(0, dtype=np.int64)
         self.ghost_M = np.zeros((0, 3, 3))
         self.ghost_b = np.zeros((0, 3))
@@ -195,6 +200,20 @@ class SPHRun:
         return (x, v, cat(self.mass), cat(st.rho), cat(st.h), cat(self.kid), s, cat(st.p), cat(self.c),
                 cat(inter), cat(self.part_ids))
 
+    def table(self, inter: np.ndarray, fluid: bool, stress: bool) -> np.ndarray:
+        """The packed particle table of one pair pass (sph.pairs.pack), real rows then ghost rows."""
+        x, v, m, rho, h, kid, s, p, c, it, _ = self.ext(inter)
+        g = len(self.ghost_src)
+        sp = self.spacing if not g else np.concatenate([self.spacing, self.spacing[self.ghost_src]])
+        R = self._R
+        if stress and len(R):
+            R = np.empty((len(x), 6))
+            pairs.artificial_stress(len(x), s, p, rho, self.model.control.as_eps, R)
+        ncol = pairs.NCOL_AS if stress and len(self._R) else pairs.NCOL
+        P = np.empty((len(x), ncol))
+        pairs.pack(len(x), x, v, m, rho, h, kid, s, p, c, it, sp, fluid, R, P)
+        return P
+
     def neighbours(self, inter: np.ndarray, force: bool = False) -> None:
         st = self.state
         reach = self.kappa * st.h
@@ -211,35 +230,38 @@ class SPHRun:
         rr = reach if not len(src) else np.concatenate([reach, reach[src]])
         use = inter if not len(src) else np.concatenate([inter, inter[src]])
         part = self.part_ids if not len(src) else np.concatenate([self.part_ids, self.part_ids[src]])
-        self.nbr, self.cnt = search(x, rr, part, use, self.n, self.model.control.cont, self.skin, self.width)
-        self.width = self.nbr.shape[1]
+        self.lists = half_lists(x, rr, part, use, self.n, self.model.control.cont, self.skin, self.width)
+        self.width = self.lists.width
         self.cache.built(st.x, reach)
 
     def force_pass(self, t: float) -> None:
         st = self.state
         inter = self.interacting(t)
         self.sound_speed()
-        x, v, m, rho, h, kid, s, p, c, it, _ = self.ext(inter)
         ctl = self.model.control
         F = self.form
+        P = self.table(inter, F.fluid, True)
         # B of the rate pass at these positions is reused (h and rho moved by one step's O(dt) change)
-        B = self.renorm_matrices(inter, x, m, rho, h, kid, it, reuse=True) if F.renormalise else _NO_B
-        pair_forces(self.n, x, v, m, rho, h, kid, s, p, c, it, self.nbr, self.cnt, ctl.av_alpha, ctl.av_beta,
-                    F.symmetric_h, F.fluid, F.renormalise, B, st.a, self.heat)
+        B = self.renorm_matrices(inter, P, reuse=True) if F.renormalise else _NO_B
+        hl = self.lists
+        pairs.forces(self.n, P, hl.order, hl.sstart, hl.off, hl.nb, ctl.av_alpha, ctl.av_beta, F.symmetric_h,
+                     F.fluid, F.renormalise, B, ctl.as_n, st.a, self.heat)
         st.a[~inter] = 0.0
         self.heat[~inter] = 0.0
 
-    def renorm_matrices(self, inter, x, m, rho, h, kid, it, reuse: bool) -> np.ndarray:
-        """B_i = M_i^-1 (guarded, sph.rates.renormalisation) of real particles, reflected onto the ghosts
-        like the stress (B' = M B M^T); computed once per cycle in the rate pass."""
-        if reuse and self._B is not None and len(self._B) == len(x) and np.array_equal(self._B_inter, inter):
+    def renorm_matrices(self, inter, P, reuse: bool) -> np.ndarray:
+        """B_i = M_i^-1 (guarded, sph.pairs.moment_matrices / inverse_moments) of real particles, reflected
+        onto the ghosts like the stress (B' = M B M^T); computed once per cycle in the rate pass."""
+        if reuse and self._B is not None and len(self._B) == len(P) and np.array_equal(self._B_inter, inter):
             return self._B
         n = self.n
-        B = np.empty((len(x), 3, 3))
+        B = np.empty((len(P), 3, 3))
         status = np.zeros(n, dtype=np.int64)
-        renormalisation(n, x, m, rho, h, kid, it, self.nbr, self.cnt, self.form.symmetric_h, self.form.fluid,
-                        forms.MIN_NEIGHBOURS, forms.COND_MAX, B, status)
-        if len(x) > n:
+        hl = self.lists
+        pairs.moment_matrices(n, P, hl.order, hl.sstart, hl.off, hl.nb, self.form.symmetric_h, self.form.fluid,
+                              self._M, self._nc)
+        pairs.inverse_moments(n, self._M, self._nc, forms.MIN_NEIGHBOURS, forms.COND_MAX, B, status)
+        if len(P) > n:
             src, Mg = self.ghost_src, self.ghost_M
             B[n:] = np.einsum("gab,gbc,gdc->gad", Mg, B[src], Mg)
         nf = int(np.count_nonzero(status[inter]))
@@ -253,29 +275,27 @@ class SPHRun:
     def rate_pass(self, t: float, dt: float) -> None:
         st = self.state
         inter = self.interacting(t)
-        x, v, m, rho, h, kid, s, p, c, it, _ = self.ext(inter)
         F = self.form
-        B = self.renorm_matrices(inter, x, m, rho, h, kid, it, reuse=False) if F.renormalise else _NO_B
-        pair_velocity_gradient(self.n, x, v, m, rho, h, kid, it, self.nbr, self.cnt, F.symmetric_h, F.fluid,
-                               F.renormalise, B, self.L)
+        P = self.table(inter, F.fluid, False)
+        B = self.renorm_matrices(inter, P, reuse=False) if F.renormalise else _NO_B
+        hl = self.lists
+        pairs.velocity_gradient(self.n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid,
+                                F.renormalise, B, self.L)
         L = self.L
-        trL = L[:, 0, 0] + L[:, 1, 1] + L[:, 2, 2]
-        D = 0.5 * (L + L.transpose(0, 2, 1))
-        w_old = np.einsum("kab,kab->k", st.s, D) - st.p * trL
-        st.rho[inter] *= np.exp(-dt * trL[inter])
+        n = self.n
+        w_old = self._w_old
+        steps.stress_power(n, st.s, st.p, L, w_old)
+        steps.advance_density(n, inter, L, dt, st.rho)
         for part, props in self.props:
             materials.update(part.material.kind, props, dt, L, st.s, st.p, st.epsp, self.back, st.eps,
                              st.yield_stress, self.failed, part.start, part.stop, st.rho, self.rho0, st.e,
                              self.temp, self.damage)
-        w_new = np.einsum("kab,kab->k", st.s, D) - st.p * trL
-        de = dt * (0.5 * (w_old + w_new) / st.rho + self.heat)
-        st.e[inter] += de[inter]
-        # smoothing length
-        if self.model.control.deriv == 0:
-            st.h[inter] *= np.exp(dt * trL[inter] / 3.0)
-        else:
+        deriv0 = self.model.control.deriv == 0
+        if not deriv0:  # DERIV 1 (before the clamp in advance_energy_and_h)
+            trL = L[:, 0, 0] + L[:, 1, 1] + L[:, 2, 2]
             st.h[inter] += dt * st.h[inter] * np.cbrt(trL[inter]) / 3.0
-        np.clip(st.h, self.hmin, self.hmax, out=st.h)
+        steps.advance_energy_and_h(n, inter, L, st.s, st.p, st.rho, self.heat, w_old, dt, deriv0, self.hmin,
+                                   self.hmax, st.e, st.h)
         # failure -> deactivation per CONTROL_SPH IEROD (0: particles stay active, deviator zeroed)
         if self.model.control.ierod in (1, 2, 3) and self.failed.any():
             newly = self.failed & st.active
@@ -302,24 +322,22 @@ class SPHRun:
     def _sph_stable_dt(self, t: float) -> tuple[float, str]:
         st = self.state
         inter = self.interacting(t)
-        self.sound_speed()
-        if not inter.any():
+        # the sound speeds of this state were set by the force pass that produced it
+        dt_i, k = steps.sph_time_step(self.n, inter, self.c, self.vh, st.h)
+        if k < 0:
             return math.inf, "none"
-        speed = self.c + np.sqrt((self.vh ** 2).sum(axis=1))
-        dt_i = np.where(inter, st.h / np.where(speed > 0, speed, 1e-300), np.inf)
-        k = int(np.argmin(dt_i))
         pid = int(self.part_ids[k])
-        return self.model.control.tssfac * float(dt_i[k]), f"sph {int(self.model.particles.ids[k])} of part {pid}"
+        return self.model.control.tssfac * float(dt_i), f"sph {int(self.model.particles.ids[k])} of part {pid}"
 
     def wall_output_velocity(self, dt: float) -> None:
         """A particle resting on a wall does not accelerate into it: drop that part of ½Δt a from st.v."""
         st = self.state
-        for w in self.model.walls:
+        for j, w in enumerate(self.model.walls):
             k = w.particles
             if not len(k) or not (w.birth <= st.t <= w.death):
                 continue
             n = np.asarray(w.normal)
-            gap = (st.x[k] - np.asarray(w.point)) @ n - self.thick[k]
+            gap = (st.x[k] - wall_point(w, st.walls[j])) @ n - self.thick[k]
             an = st.a[k] @ n
             sel = (gap <= 1e-9 * self.thick[k]) & (an < 0.0) & st.active[k]
             if sel.any():
@@ -342,6 +360,11 @@ class SPHRun:
         out = np.zeros(5)
         for w, ws in zip(self.model.walls, st.walls):
             on_nodes = fem is not None and len(w.nodes) > 0
+            if w.moving is not None:  # RIGIDWALL_PLANAR_MOVING: one wall velocity with all its points
+                held = st.active if self.model.control.icont == 1 else np.ones(self.n, dtype=bool)
+                sets = [(st.x, v, vold, self.mass, self.thick, held, w.particles)] if len(w.particles) else []
+                moving_wall_step(w, ws, dt, st.t, sets + ([fem.wall_points(w)] if on_nodes else []))
+                continue
             if not (w.birth <= st.t <= w.death) or not (len(w.particles) or on_nodes):
                 ws.force[:] = 0.0
                 ws.normal_force = 0.0
@@ -392,6 +415,7 @@ class SPHRun:
             st.hourglass_energy = hg_f
             mom = mom + mom_f
             mt += m_f
+        st.kinetic_energy += wall_kinetic_energy(self.model.walls, st.walls)  # moving rigid walls, ½ M u²
         st.global_velocity = mom / mt if mt > 0 else np.zeros(3)
         for ps, part in zip(st.parts, self.model.parts):
             if part.kind != SPH:
@@ -455,7 +479,11 @@ class SPHRun:
                 if self.fem is not None:
                     self.fem.kick(kick, bool(self.model.walls))
                 self.constraints(dt_half, vold)
+                if len(self.xsph_dv):
+                    self.xsph_drift(st.t)
                 st.x += dt_half * self.vh
+                if len(self.xsph_dv):
+                    st.x += dt_half * self.xsph_dv
                 if self.fem is not None:
                     self.fem.drift(dt_half)
                 t_new = st.t + dt_half
@@ -515,11 +543,22 @@ class SPHRun:
         rate = n_points * st.cycle / wall if wall > 0 else 0.0
         return RunResult(reason, message, st, st.cycle, wall, rate, self.cache.builds)
 
+    def xsph_drift(self, t: float) -> None:
+        """XSPH correction of the drift velocity at x^n with v^(n+1/2) (sph.pairs.xsph); none on SPC dofs."""
+        inter = self.interacting(t)
+        P = self.table(inter, False, False)
+        hl = self.lists
+        pairs.xsph(self.n, P, hl.order, hl.sstart, hl.off, hl.nb, self.model.control.xsph, self.xsph_dv)
+        self.xsph_dv[~inter] = 0.0
+        if len(self.spc_idx):
+            self.xsph_dv[self.spc_idx] = np.where(self.spc_mask, 0.0, self.xsph_dv[self.spc_idx])
+
     def count_neighbours(self) -> None:
         st = self.state
         inter = self.interacting(st.t)
-        x, v, m, rho, h, kid, s, p, c, it, _ = self.ext(inter)
-        neighbour_counts(self.n, x, h, kid, it, self.nbr, self.cnt, st.nneigh)
+        P = self.table(inter, False, False)
+        hl = self.lists
+        pairs.neighbour_counts(self.n, P, hl.order, hl.sstart, hl.off, hl.nb, st.nneigh)
 
     def erode_small_dt(self, dt_limit: float) -> None:
         st = self.state

@@ -18,14 +18,17 @@ import numpy as np
 
 @dataclass
 class WallState:
-    """Per rigid wall, the force the structure exerts on the wall during the last step."""
+    """Per rigid wall, the force the structure exerts on the wall during the last step; for a moving
+    wall (RIGIDWALL_PLANAR_MOVING, sphrun.contact.rigidwall) also its motion along n."""
 
     wid: int
     force: np.ndarray = field(default_factory=lambda: np.zeros(3))  # (fx, fy, fz)
     normal_force: float = 0.0  # force . (-n), >= 0 when pushed
-    energy: float = 0.0  # accumulated stonewall energy
-    position: float = 0.0  # displacement along n of a moving wall
-    velocity: float = 0.0
+    energy: float = 0.0  # accumulated stonewall energy (a moving wall: the energy its contact dissipated)
+    position: float = 0.0  # displacement d along n of a moving wall at t (plane through T0 + d n)
+    velocity: float = 0.0  # its velocity along n during the last step, u^(n-1/2) at t (V0 at t = 0)
+    mass: float = 0.0  # MASS of a moving wall (0: fixed wall, or not started yet)
+    kinetic_energy: float = 0.0  # 1/2 MASS velocity^2 (in the glstat kinetic energy)
 
 
 @dataclass
@@ -90,7 +93,7 @@ class State:
     @property
     def total_energy(self) -> float:
         """KE + IE + hourglass + stonewall (the energy the wall dissipated is kept in the balance,
-        as LS-DYNA does with RWEN = 2)."""
+        as LS-DYNA does with RWEN = 2); KE includes ½ M u² of moving rigid walls."""
         return self.kinetic_energy + self.internal_energy + self.hourglass_energy + self.stonewall_energy
 
     @property

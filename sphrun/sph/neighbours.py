@@ -63,42 +63,69 @@ def _bin(x, use, cell, lo, nc):
     return start, order, key
 
 
+@njit(cache=True)
+def _sorted_copies(x, reach, order, slab, n_real):
+    """Cell-ordered copies of the candidates' positions, reaches and half-list keys (contiguous reads)."""
+    m = len(order)
+    xs = np.empty((m, 3))
+    rs = np.empty(m)
+    ks = np.empty(m, dtype=np.int64)
+    half = len(slab) > 0
+    big = np.iinfo(np.int64).max
+    ntot = x.shape[0]
+    for a in range(m):
+        j = order[a]
+        xs[a, 0] = x[j, 0]
+        xs[a, 1] = x[j, 1]
+        xs[a, 2] = x[j, 2]
+        rs[a] = reach[j]
+        ks[a] = (slab[j] * ntot + j if j < n_real else big) if half else j
+    return xs, rs, ks
+
+
 @njit(cache=True, parallel=True)
-def _search(x, reach, part, use_i, use_j, n_real, cont, skin, cell, lo, nc, start, order, nbr, cnt, slab):
+def _search(x, reach, part, use_i, n_real, cont, skin, cell, lo, nc, start, order, xs, rs, ks, nbr, cnt, slab):
     """Fill ``nbr[i, :cnt[i]]`` for real particles; returns the largest count (may exceed the width).
 
-    ``slab`` empty: full lists; else half lists (pair kept in the row of the earlier slab, within a
-    slab of the lower index; ghosts j >= n_real always kept)."""
+    ``slab`` empty: full lists; else half lists: j is kept when its key (slab, index) is larger than
+    i's (the pair stays in the row of the earlier slab, within a slab of the lower index); ghosts
+    (j >= n_real) are always kept. ``xs, rs, ks`` are the candidates in cell order (_sorted_copies)."""
     half = len(slab) > 0
+    ntot = x.shape[0]
     width = nbr.shape[1]
     worst = 0
     counts = np.zeros(n_real, dtype=np.int64)
     for i in prange(n_real):
         c = 0
         if use_i[i]:
-            ix = min(max(int((x[i, 0] - lo[0]) / cell), 0), nc[0] - 1)
-            iy = min(max(int((x[i, 1] - lo[1]) / cell), 0), nc[1] - 1)
-            iz = min(max(int((x[i, 2] - lo[2]) / cell), 0), nc[2] - 1)
+            ki = slab[i] * ntot + i if half else -1
+            xi0 = x[i, 0]
+            xi1 = x[i, 1]
+            xi2 = x[i, 2]
+            ri = reach[i] + skin
+            ix = min(max(int((xi0 - lo[0]) / cell), 0), nc[0] - 1)
+            iy = min(max(int((xi1 - lo[1]) / cell), 0), nc[1] - 1)
+            iz = min(max(int((xi2 - lo[2]) / cell), 0), nc[2] - 1)
             for jx in range(max(ix - 1, 0), min(ix + 2, nc[0])):
                 for jy in range(max(iy - 1, 0), min(iy + 2, nc[1])):
-                    for jz in range(max(iz - 1, 0), min(iz + 2, nc[2])):
-                        k = (jx * nc[1] + jy) * nc[2] + jz
-                        for a in range(start[k], start[k + 1]):
-                            j = order[a]
-                            if j == i or not use_j[j]:
-                                continue
-                            if half and j < n_real and (slab[j] < slab[i] or (slab[j] == slab[i] and j < i)):
-                                continue
-                            if cont == 1 and part[j] != part[i]:
-                                continue
-                            dx = x[i, 0] - x[j, 0]
-                            dy = x[i, 1] - x[j, 1]
-                            dz = x[i, 2] - x[j, 2]
-                            rr = max(reach[i], reach[j]) + skin
-                            if dx * dx + dy * dy + dz * dz < rr * rr:
-                                if c < width:
-                                    nbr[i, c] = j
-                                c += 1
+                    k0 = (jx * nc[1] + jy) * nc[2]
+                    # the z-neighbour cells of one (jx, jy) column are contiguous in cell order
+                    for a in range(start[k0 + max(iz - 1, 0)], start[k0 + min(iz + 2, nc[2])]):
+                        if ks[a] <= ki:
+                            continue
+                        j = order[a]
+                        if j == i:
+                            continue
+                        if cont == 1 and part[j] != part[i]:
+                            continue
+                        dx = xi0 - xs[a, 0]
+                        dy = xi1 - xs[a, 1]
+                        dz = xi2 - xs[a, 2]
+                        rr = max(ri, rs[a] + skin)
+                        if dx * dx + dy * dy + dz * dz < rr * rr:
+                            if c < width:
+                                nbr[i, c] = j
+                            c += 1
             if c <= width:
                 nbr[i, :c].sort()
         cnt[i] = min(c, width)
@@ -111,19 +138,25 @@ def _search(x, reach, part, use_i, use_j, n_real, cont, skin, cell, lo, nc, star
 
 @dataclass
 class HalfLists:
-    """Half neighbour lists and the slab colouring of :mod:`sphrun.sph.pairs`.
+    """Half neighbour lists (compressed rows) and the slab colouring of :mod:`sphrun.sph.pairs`.
 
-    ``nbr[i, :cnt[i]]`` the kept neighbours of real particle i; ``order`` the real particles sorted
-    by slab (stable, so by index within a slab), ``sstart[s]:sstart[s + 1]`` the run of slab s in
-    ``order``; ``axis`` the slab axis, ``cell`` the slab thickness (≥ every listed pair distance).
+    ``nb[off[i]:off[i + 1]]`` the kept neighbours of real particle i (int32, ascending); ``order``
+    the real particles sorted by slab (stable, so by index within a slab), ``sstart[s]:sstart[s + 1]``
+    the run of slab s in ``order``; ``axis`` the slab axis, ``cell`` the slab thickness (≥ every
+    listed pair distance); ``width`` the padded row width the search needed (its next first guess).
     """
 
-    nbr: np.ndarray
-    cnt: np.ndarray
+    off: np.ndarray
+    nb: np.ndarray
     order: np.ndarray
     sstart: np.ndarray
     axis: int
     cell: float
+    width: int
+
+    def rows(self) -> list[np.ndarray]:
+        """The rows as a list of arrays (tests, diagnostics)."""
+        return [self.nb[self.off[i]:self.off[i + 1]] for i in range(len(self.off) - 1)]
 
 
 def _cell_size(reach: np.ndarray, use: np.ndarray, skin: float) -> float:
@@ -151,7 +184,20 @@ def half_lists(x: np.ndarray, reach: np.ndarray, part: np.ndarray, use: np.ndarr
     nsl = int(slab.max()) + 1 if n_real else 0
     sstart = np.searchsorted(slab[order], np.arange(nsl + 1)).astype(np.int64)
     nbr, cnt = search(x, reach, part, use, n_real, cont, skin, width, slab=slab if n_real else None)
-    return HalfLists(nbr, cnt, order, sstart, axis, cell)
+    off = np.zeros(n_real + 1, dtype=np.int64)
+    np.cumsum(cnt, out=off[1:])
+    nb = _compress(nbr, cnt, off)
+    return HalfLists(off, nb, order.astype(np.int32), sstart, axis, cell, int(nbr.shape[1]))
+
+
+@njit(cache=True, parallel=True)
+def _compress(nbr, cnt, off):
+    nb = np.empty(off[-1], dtype=np.int32)
+    for i in prange(len(cnt)):
+        o = off[i]
+        for k in range(cnt[i]):
+            nb[o + k] = nbr[i, k]
+    return nb
 
 
 def search(x: np.ndarray, reach: np.ndarray, part: np.ndarray, use: np.ndarray, n_real: int, cont: int,
@@ -176,12 +222,13 @@ def search(x: np.ndarray, reach: np.ndarray, part: np.ndarray, use: np.ndarray, 
         cell *= 2.0
         nc = np.maximum(((hi - lo) / cell).astype(np.int64) + 1, 1)
     start, order, _ = _bin(x, use, cell, lo, nc)
+    xs, rs, ks = _sorted_copies(x, reach, order, slab_arr, n_real)
     use_i = use[:n_real]
     while True:
         nbr = np.empty((n_real, width), dtype=np.int32)
         cnt = np.zeros(n_real, dtype=np.int32)
-        worst = _search(x, reach, part, use_i, use, n_real, cont, skin, cell, lo, nc, start, order, nbr, cnt,
-                        slab_arr)
+        worst = _search(x, reach, part, use_i, n_real, cont, skin, cell, lo, nc, start, order, xs, rs, ks, nbr,
+                        cnt, slab_arr)
         if worst <= width:
             if width > 2 * worst + 16:  # NMNEIGH was generous: keep the memory O(actual neighbours)
                 nbr = np.ascontiguousarray(nbr[:, :int(worst * 1.25) + 8])
@@ -204,6 +251,31 @@ def brute_force(x, reach, part, use, n_real, cont, skin=0.0) -> list[list[int]]:
             ok &= part == part[i]
         out.append(sorted(np.nonzero(ok)[0].tolist()))
     return out
+
+
+@njit(cache=True)
+def skin_used(x, x_build, reach, reach_build):
+    """2 max_k |Δx_k − mean Δx| + max(0, max_k (reach_k − reach_k,build)) (sph.neighbours.NeighbourCache)."""
+    n = x.shape[0]
+    m0 = 0.0
+    m1 = 0.0
+    m2 = 0.0
+    for i in range(n):
+        m0 += x[i, 0] - x_build[i, 0]
+        m1 += x[i, 1] - x_build[i, 1]
+        m2 += x[i, 2] - x_build[i, 2]
+    m0 /= n
+    m1 /= n
+    m2 /= n
+    moved = 0.0
+    grown = 0.0
+    for i in range(n):
+        d0 = x[i, 0] - x_build[i, 0] - m0
+        d1 = x[i, 1] - x_build[i, 1] - m1
+        d2 = x[i, 2] - x_build[i, 2] - m2
+        moved = max(moved, d0 * d0 + d1 * d1 + d2 * d2)
+        grown = max(grown, reach[i] - reach_build[i])
+    return 2.0 * np.sqrt(moved) + grown
 
 
 class NeighbourCache:
@@ -240,11 +312,7 @@ class NeighbourCache:
             return True
         if not len(x):
             return False
-        d = x - self.x_build
-        d -= d.mean(axis=0)
-        moved = float(np.sqrt((d * d).sum(axis=1).max()))
-        grown = float((reach - self.reach_build).max())
-        return 2.0 * moved + max(grown, 0.0) >= self.skin
+        return skin_used(x, self.x_build, reach, self.reach_build) >= self.skin
 
     def built(self, x: np.ndarray, reach: np.ndarray) -> None:
         self.x_build = x.copy()

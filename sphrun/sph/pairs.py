@@ -28,7 +28,9 @@ ASEPS = ε > 0, ASN = n: per particle, in the principal frame of σ_i (tension p
 R'_aa = −ε σ'_aa/ρ_i² where σ'_aa > 0 and 0 otherwise, R_i = Q R' Qᵀ; the momentum equation gets
 the central pair term Σ_j m_j f_ijⁿ (R_i + R_j) ḡ_ij x_ij with f_ij = W(r_ij, h̄)/W(Δp̄, h̄)
 = θ(r/h̄)/θ(Δp̄/h̄) (h̄, Δp̄ pair means of h and the particle spacing; the constants cancel), so it is
-antisymmetric (momentum exact) for every FORM and acts only where the material is in tension.
+antisymmetric (momentum exact) for every FORM and acts only where the material is in tension. Its
+work on each pair, m_i m_j fⁿ ḡ [(R_i + R_j) x_ij]·v_ij, is taken from the internal energy of the two
+particles, half each (returned with the viscous heating), so the total energy stays balanced.
 
 XSPH (Monaghan 1989), ``SPHRUN_CONTROL_SPH`` XSPH = ε > 0: particles are moved with
 v̂_i = v_i + ε Σ_j (m_j/ρ̄_ij) (v_j − v_i) W̄_ij (W̄ the mean of the two kernels' values), computed
@@ -45,20 +47,25 @@ from .rates import guarded_inverse
 
 # columns of the packed particle table
 CX, CV, CS = 0, 3, 6  # x (3), v (3), S (6: 00 11 22 01 02 12)
-CM, CRI, CH, CHI, CGF, CAK, CC, CDP, CK = 12, 13, 14, 15, 16, 17, 18, 19, 20
-CR = 21  # artificial stress R (6), present when ``ncol`` = NCOL_AS
-NCOL = 21
-NCOL_AS = 27
+CM, CRI, CH, CHI, CGF, CAK, CC, CDP, CK, CRHO = 12, 13, 14, 15, 16, 17, 18, 19, 20, 21
+CR = 22  # artificial stress R (6), present when ``ncol`` = NCOL_AS
+NCOL = 22
+NCOL_AS = 28
+
+
+@njit(cache=True, inline="never")
+def _dth_other(kid, q):
+    return dtheta(kid, q, 3)
 
 
 @njit(cache=True, inline="always")
 def _dth(kid, q):
-    """dθ/dq of kernel ``kid`` in 3D (0 beyond the support)."""
+    """dθ/dq of kernel ``kid`` in 3D (0 beyond the support); the other kernels out of line."""
     if kid == CUBIC:
         u = max(2.0 - q, 0.0)
         w = max(1.0 - q, 0.0)
         return 3.0 * w * w - 0.75 * u * u
-    return dtheta(kid, q, 3)
+    return _dth_other(kid, q)
 
 
 @njit(cache=True, inline="always")
@@ -109,6 +116,7 @@ def pack(n, x, v, m, rho, h, kid, s, p, c, inter, spacing, fluid, R, P):
         P[i, CC] = c[i]
         P[i, CDP] = spacing[i]
         P[i, CK] = kid[i]
+        P[i, CRHO] = rho[i]
         if has_r:
             for a in range(6):
                 P[i, CR + a] = R[i, a]
@@ -187,7 +195,7 @@ def _theta_mean(P, i, j, q_i, q_j):
 
 
 @njit(cache=True, parallel=True)
-def forces(n_real, P, order, sstart, nbr, cnt, av_alpha, av_beta, symmetric, fluid, renormalise, B, as_n, acc,
+def forces(n_real, P, order, sstart, off, nb, av_alpha, av_beta, symmetric, fluid, renormalise, B, as_n, acc,
            heat):
     """Accelerations and viscous heating rates (per unit mass) of the real particles."""
     has_r = P.shape[1] > NCOL
@@ -205,8 +213,12 @@ def forces(n_real, P, order, sstart, nbr, cnt, av_alpha, av_beta, symmetric, flu
                 mi = P[i, CM]
                 if mi == 0.0:
                     continue
-                for k in range(cnt[i]):
-                    j = nbr[i, k]
+                ai0 = 0.0  # row i's own sums stay in registers (j != i always)
+                ai1 = 0.0
+                ai2 = 0.0
+                qi = 0.0
+                for k in range(off[i], off[i + 1]):
+                    j = nb[k]
                     mj = P[j, CM]
                     if mj == 0.0:
                         continue
@@ -226,19 +238,16 @@ def forces(n_real, P, order, sstart, nbr, cnt, av_alpha, av_beta, symmetric, flu
                     vx = P[i, 3] - P[j, 3]
                     vy = P[i, 4] - P[j, 4]
                     vz = P[i, 5] - P[j, 5]
-                    vr = vx * dx + vy * dy + vz * dz
+                    vr = min(vx * dx + vy * dy + vz * dz, 0.0)  # viscosity only for approaching pairs
                     gb = 0.5 * (gi + gj)
-                    pg = 0.0
-                    if vr < 0.0:
-                        hb = 0.5 * (P[i, CH] + P[j, CH])
-                        mu = hb * vr / (r2 + 0.01 * hb * hb)
-                        pi_ij = (-av_alpha * 0.5 * (P[i, CC] + P[j, CC]) * mu + av_beta * mu * mu) / (
-                            0.5 / P[i, CRI] + 0.5 / P[j, CRI])
-                        pg = pi_ij * gb
-                        qh = 0.5 * pg * vr
-                        heat[i] += mj * qh
-                        if j < n_real:
-                            heat[j] += mi * qh
+                    hb = 0.5 * (P[i, CH] + P[j, CH])
+                    mu = hb * vr / (r2 + 0.01 * hb * hb)
+                    pg = (-av_alpha * 0.5 * (P[i, CC] + P[j, CC]) * mu + av_beta * mu * mu) / (
+                        0.5 * (P[i, CRHO] + P[j, CRHO])) * gb
+                    qh = 0.5 * pg * vr
+                    qi += mj * qh
+                    if j < n_real:
+                        heat[j] += mi * qh
                     a0 = -pg * dx
                     a1 = -pg * dy
                     a2 = -pg * dz
@@ -279,20 +288,32 @@ def forces(n_real, P, order, sstart, nbr, cnt, av_alpha, av_beta, symmetric, flu
                             r01 = (P[i, CR + 3] + P[j, CR + 3]) * fr
                             r02 = (P[i, CR + 4] + P[j, CR + 4]) * fr
                             r12 = (P[i, CR + 5] + P[j, CR + 5]) * fr
-                            a0 += r00 * dx + r01 * dy + r02 * dz
-                            a1 += r01 * dx + r11 * dy + r12 * dz
-                            a2 += r02 * dx + r12 * dy + r22 * dz
-                    acc[i, 0] += mj * a0
-                    acc[i, 1] += mj * a1
-                    acc[i, 2] += mj * a2
+                            b0 = r00 * dx + r01 * dy + r02 * dz
+                            b1 = r01 * dx + r11 * dy + r12 * dz
+                            b2 = r02 * dx + r12 * dy + r22 * dz
+                            a0 += b0
+                            a1 += b1
+                            a2 += b2
+                            # its work on the pair goes to (comes from) internal energy, half each
+                            wh = -0.5 * (b0 * vx + b1 * vy + b2 * vz)
+                            qi += mj * wh
+                            if j < n_real:
+                                heat[j] += mi * wh
+                    ai0 += mj * a0
+                    ai1 += mj * a1
+                    ai2 += mj * a2
                     if j < n_real:
                         acc[j, 0] -= mi * a0
                         acc[j, 1] -= mi * a1
                         acc[j, 2] -= mi * a2
+                acc[i, 0] += ai0
+                acc[i, 1] += ai1
+                acc[i, 2] += ai2
+                heat[i] += qi
 
 
 @njit(cache=True, parallel=True)
-def moment_matrices(n_real, P, order, sstart, nbr, cnt, symmetric, fluid, M, nc):
+def moment_matrices(n_real, P, order, sstart, off, nb, symmetric, fluid, M, nc):
     """M[i] (00 11 22 01 02 12) = −Σ_j w_j g_i x_ij ⊗ x_ij and nc[i] = contributing neighbours."""
     for i in prange(n_real):
         for a in range(6):
@@ -307,8 +328,8 @@ def moment_matrices(n_real, P, order, sstart, nbr, cnt, symmetric, fluid, M, nc)
                 mi = P[i, CM]
                 if mi == 0.0:
                     continue
-                for k in range(cnt[i]):
-                    j = nbr[i, k]
+                for k in range(off[i], off[i + 1]):
+                    j = nb[k]
                     mj = P[j, CM]
                     if mj == 0.0:
                         continue
@@ -346,7 +367,7 @@ def moment_matrices(n_real, P, order, sstart, nbr, cnt, symmetric, fluid, M, nc)
 
 
 @njit(cache=True, parallel=True)
-def velocity_gradient(n_real, P, order, sstart, nbr, cnt, symmetric, fluid, renormalise, B, L):
+def velocity_gradient(n_real, P, order, sstart, off, nb, symmetric, fluid, renormalise, B, L):
     """L[i] = Σ_j w_j (v_j − v_i) ⊗ (g_i B_i x_ij) of the real particles (zero if not interacting)."""
     for i in prange(n_real):
         for a in range(3):
@@ -361,8 +382,17 @@ def velocity_gradient(n_real, P, order, sstart, nbr, cnt, symmetric, fluid, reno
                 mi = P[i, CM]
                 if mi == 0.0:
                     continue
-                for k in range(cnt[i]):
-                    j = nbr[i, k]
+                l00 = 0.0  # row i's own sums stay in registers
+                l01 = 0.0
+                l02 = 0.0
+                l10 = 0.0
+                l11 = 0.0
+                l12 = 0.0
+                l20 = 0.0
+                l21 = 0.0
+                l22 = 0.0
+                for k in range(off[i], off[i + 1]):
+                    j = nb[k]
                     mj = P[j, CM]
                     if mj == 0.0:
                         continue
@@ -389,15 +419,15 @@ def velocity_gradient(n_real, P, order, sstart, nbr, cnt, symmetric, fluid, reno
                         e0 = d0 * f
                         e1 = d1 * f
                         e2 = d2 * f
-                        L[i, 0, 0] += e0 * ex
-                        L[i, 0, 1] += e0 * ey
-                        L[i, 0, 2] += e0 * ez
-                        L[i, 1, 0] += e1 * ex
-                        L[i, 1, 1] += e1 * ey
-                        L[i, 1, 2] += e1 * ez
-                        L[i, 2, 0] += e2 * ex
-                        L[i, 2, 1] += e2 * ey
-                        L[i, 2, 2] += e2 * ez
+                        l00 += e0 * ex
+                        l01 += e0 * ey
+                        l02 += e0 * ez
+                        l10 += e1 * ex
+                        l11 += e1 * ey
+                        l12 += e1 * ez
+                        l20 += e2 * ex
+                        l21 += e2 * ey
+                        l22 += e2 * ez
                     if gj != 0.0 and j < n_real:
                         f = mi * (P[j, CRI] if fluid else P[i, CRI]) * gj
                         if renormalise:
@@ -420,10 +450,19 @@ def velocity_gradient(n_real, P, order, sstart, nbr, cnt, symmetric, fluid, reno
                         L[j, 2, 0] += e2 * ex
                         L[j, 2, 1] += e2 * ey
                         L[j, 2, 2] += e2 * ez
+                L[i, 0, 0] += l00
+                L[i, 0, 1] += l01
+                L[i, 0, 2] += l02
+                L[i, 1, 0] += l10
+                L[i, 1, 1] += l11
+                L[i, 1, 2] += l12
+                L[i, 2, 0] += l20
+                L[i, 2, 1] += l21
+                L[i, 2, 2] += l22
 
 
 @njit(cache=True, parallel=True)
-def xsph(n_real, P, order, sstart, nbr, cnt, eps, dv):
+def xsph(n_real, P, order, sstart, off, nb, eps, dv):
     """dv[i] = ε Σ_j (m_j/ρ̄_ij) (v_j − v_i) W̄_ij (W̄ the mean of the two particles' kernels)."""
     for i in prange(n_real):
         dv[i, 0] = 0.0
@@ -438,8 +477,8 @@ def xsph(n_real, P, order, sstart, nbr, cnt, eps, dv):
                 mi = P[i, CM]
                 if mi == 0.0:
                     continue
-                for k in range(cnt[i]):
-                    j = nbr[i, k]
+                for k in range(off[i], off[i + 1]):
+                    j = nb[k]
                     mj = P[j, CM]
                     if mj == 0.0:
                         continue
@@ -453,7 +492,7 @@ def xsph(n_real, P, order, sstart, nbr, cnt, eps, dv):
                                 + P[j, CAK] * hj * hj * hj * theta(int(P[j, CK]), r * hj, 3))
                     if wb == 0.0:
                         continue
-                    f = eps * wb / (0.5 / P[i, CRI] + 0.5 / P[j, CRI])
+                    f = eps * wb / (0.5 * (P[i, CRHO] + P[j, CRHO]))
                     d0 = (P[j, 3] - P[i, 3]) * f
                     d1 = (P[j, 4] - P[i, 4]) * f
                     d2 = (P[j, 5] - P[i, 5]) * f
@@ -467,7 +506,7 @@ def xsph(n_real, P, order, sstart, nbr, cnt, eps, dv):
 
 
 @njit(cache=True, parallel=True)
-def neighbour_counts(n_real, P, order, sstart, nbr, cnt, out):
+def neighbour_counts(n_real, P, order, sstart, off, nb, out):
     """Interacting neighbours inside each particle's own kernel support (for output)."""
     for i in prange(n_real):
         out[i] = 0
@@ -480,8 +519,8 @@ def neighbour_counts(n_real, P, order, sstart, nbr, cnt, out):
                 if P[i, CM] == 0.0:
                     continue
                 ri = support(int(P[i, CK])) * P[i, CH]
-                for k in range(cnt[i]):
-                    j = nbr[i, k]
+                for k in range(off[i], off[i + 1]):
+                    j = nb[k]
                     if P[j, CM] == 0.0:
                         continue
                     dx = P[i, 0] - P[j, 0]

@@ -242,13 +242,17 @@ def test_check_human_output_and_bad_deck_exit_code(write):
 
 def test_features_not_implemented_are_refused_not_ignored():
     base = "PART: {PID: 1, SECID: 1, MID: 1}\n"
-    with pytest.raises(ModelError, match="artificial stress"):
-        _build(base + "SPHRUN_CONTROL_SPH: {ASEPS: 0.3}\n")
-    with pytest.raises(ModelError, match="XSPH"):
-        _build(base + "SPHRUN_CONTROL_SPH: {XSPH: 0.5}\n")
     with pytest.raises(ModelError, match="IAVIS"):
         _build(base + "CONTROL_SPH: {IAVIS: 1}\n")
-    with pytest.raises(ModelError, match="moving rigid wall"):
-        _build(base + "RIGIDWALL_PLANAR_MOVING: {XH: 1.0, MASS: 1.0}\n")
-    m = build_model(read_yaml_string(BASE + base + "SPHRUN_CONTROL_SPH: {ASEPS: 0.3}\n", name="m.yaml"), lenient=True)
-    assert m.control.as_eps == 0.0 and any("artificial stress" in n for n in m.interpretations)
+    m = build_model(read_yaml_string(BASE + base + "CONTROL_SPH: {IAVIS: 1}\n", name="m.yaml"), lenient=True)
+    assert any("IAVIS" in n for n in m.interpretations)
+
+
+def test_artificial_stress_and_xsph_are_read_and_recorded():
+    base = "PART: {PID: 1, SECID: 1, MID: 1}\n"
+    m = _build(base + "SPHRUN_CONTROL_SPH: {ASEPS: 0.3, ASN: 4, XSPH: 0.5}\n")
+    assert (m.control.as_eps, m.control.as_n, m.control.xsph) == (0.3, 4.0, 0.5)
+    assert any("artificial stress" in n and "epsilon = 0.3" in n for n in m.interpretations)
+    assert any("XSPH" in n for n in m.interpretations)
+    m = _build(base)
+    assert (m.control.as_eps, m.control.xsph) == (0.0, 0.0)

@@ -79,8 +79,9 @@ def test_half_lists_hold_each_pair_once_and_match_brute_force():
     ref = brute_force(x, reach, np.ones(len(x), dtype=np.int64), inter, n, 0, 0.1)
     hl = d["hl"]
     got = [set() for _ in range(n)]
+    rows = hl.rows()
     for i in range(n):
-        for j in hl.nbr[i, :hl.cnt[i]]:
+        for j in rows[i]:
             j = int(j)
             got[i].add(j)
             if j < n:
@@ -93,7 +94,7 @@ def test_half_lists_hold_each_pair_once_and_match_brute_force():
     for s in range(len(hl.sstart) - 1):
         slab[hl.order[hl.sstart[s]:hl.sstart[s + 1]]] = s
     for i in range(n):
-        for j in hl.nbr[i, :hl.cnt[i]]:
+        for j in rows[i]:
             if j < n:
                 assert slab[j] - slab[i] in (0, 1)
 
@@ -110,7 +111,7 @@ def test_passes_equal_the_gather_loops(form):
     if F.renormalise:  # moment matrices and their guarded inverse
         M = np.zeros((n, 6))
         nc = np.zeros(n, dtype=np.int64)
-        pairs.moment_matrices(n, P, hl.order, hl.sstart, hl.nbr, hl.cnt, F.symmetric_h, F.fluid, M, nc)
+        pairs.moment_matrices(n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid, M, nc)
         B2 = B.copy()
         st = np.zeros(n, dtype=np.int64)
         pairs.inverse_moments(n, M, nc, forms.MIN_NEIGHBOURS, forms.COND_MAX, B2, st)
@@ -119,13 +120,13 @@ def test_passes_equal_the_gather_loops(form):
     L_ref = np.zeros((n, 3, 3))
     pair_velocity_gradient(n, *args, d["inter"], nbr, cnt, F.symmetric_h, F.fluid, F.renormalise, B, L_ref)
     L = np.zeros((n, 3, 3))
-    pairs.velocity_gradient(n, P, hl.order, hl.sstart, hl.nbr, hl.cnt, F.symmetric_h, F.fluid, F.renormalise, B, L)
+    pairs.velocity_gradient(n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid, F.renormalise, B, L)
     _close(L, L_ref)
     a_ref, q_ref = np.zeros((n, 3)), np.zeros(n)
     pair_forces(n, *args, d["s"], d["p"], d["c"], d["inter"], nbr, cnt, 1.0, 2.0, F.symmetric_h, F.fluid,
                 F.renormalise, B, a_ref, q_ref)
     a, q = np.zeros((n, 3)), np.zeros(n)
-    pairs.forces(n, P, hl.order, hl.sstart, hl.nbr, hl.cnt, 1.0, 2.0, F.symmetric_h, F.fluid, F.renormalise, B,
+    pairs.forces(n, P, hl.order, hl.sstart, hl.off, hl.nb, 1.0, 2.0, F.symmetric_h, F.fluid, F.renormalise, B,
                  4.0, a, q)
     _close(a, a_ref)
     _close(q, q_ref)
@@ -133,7 +134,7 @@ def test_passes_equal_the_gather_loops(form):
     d2 = dict(d)
     neighbour_counts(n, d["x"], d["h"], d["kid"], d["inter"], nbr, cnt, cnt_ref)
     got = np.zeros(n, dtype=np.int64)
-    pairs.neighbour_counts(n, P, hl.order, hl.sstart, hl.nbr, hl.cnt, got)
+    pairs.neighbour_counts(n, P, hl.order, hl.sstart, hl.off, hl.nb, got)
     # the gather count also counts neighbours deactivated since the build; the pair pass does not
     dead_nb = np.array([sum(1 for j in nbr[i, :cnt[i]] if not d2["inter"][j]
                             and np.linalg.norm(d["x"][i] - d["x"][j]) < support(d["kid"][i]) * d["h"][i])
@@ -153,8 +154,8 @@ def test_results_do_not_depend_on_the_thread_count():
         for t in (1, numba.config.NUMBA_NUM_THREADS):
             numba.set_num_threads(t)
             a, q, L = np.zeros((n, 3)), np.zeros(n), np.zeros((n, 3, 3))
-            pairs.forces(n, P, hl.order, hl.sstart, hl.nbr, hl.cnt, 1.0, 2.0, False, False, True, B, 4.0, a, q)
-            pairs.velocity_gradient(n, P, hl.order, hl.sstart, hl.nbr, hl.cnt, False, False, True, B, L)
+            pairs.forces(n, P, hl.order, hl.sstart, hl.off, hl.nb, 1.0, 2.0, False, False, True, B, 4.0, a, q)
+            pairs.velocity_gradient(n, P, hl.order, hl.sstart, hl.off, hl.nb, False, False, True, B, L)
             out.append((a, q, L))
     finally:
         numba.set_num_threads(old)
@@ -202,7 +203,7 @@ def test_artificial_stress_acts_only_on_tensile_principal_stresses():
 
 
 def test_artificial_stress_term_against_a_direct_pair_sum():
-    """Gray et al. (2001) eq. for the extra acceleration, summed directly over all pairs (numpy)."""
+    """Gray et al. (2001): the extra acceleration and its work, summed directly over all pairs (numpy)."""
     d = _case(seed=8, ghosts=0, mixed=False, dead=False)
     n, x, m, h = d["n"], d["x"], d["m"], d["h"]
     rng = d["rng"]
@@ -212,11 +213,13 @@ def test_artificial_stress_term_against_a_direct_pair_sum():
     hl = d["hl"]
     a0, q0, a1, q1 = np.zeros((n, 3)), np.zeros(n), np.zeros((n, 3)), np.zeros(n)
     B = np.zeros((1, 3, 3))
-    pairs.forces(n, P0, hl.order, hl.sstart, hl.nbr, hl.cnt, 1.0, 2.0, False, False, False, B, 4.0, a0, q0)
-    pairs.forces(n, P1, hl.order, hl.sstart, hl.nbr, hl.cnt, 1.0, 2.0, False, False, False, B, 4.0, a1, q1)
+    pairs.forces(n, P0, hl.order, hl.sstart, hl.off, hl.nb, 1.0, 2.0, False, False, False, B, 4.0, a0, q0)
+    pairs.forces(n, P1, hl.order, hl.sstart, hl.off, hl.nb, 1.0, 2.0, False, False, False, B, 4.0, a1, q1)
     R = np.stack([R6[:, 0], R6[:, 3], R6[:, 4], R6[:, 3], R6[:, 1], R6[:, 5], R6[:, 4], R6[:, 5], R6[:, 2]],
                  1).reshape(n, 3, 3)
     ref = np.zeros((n, 3))
+    qref = np.zeros(n)
+    v = d["v"]
     for i in range(n):
         xij = x[i] - x
         r = np.linalg.norm(xij, axis=1)
@@ -226,9 +229,14 @@ def test_artificial_stress_term_against_a_direct_pair_sum():
             gj = K.dw(CUBIC, r[j], h[j], 3) / r[j]
             hb = 0.5 * (h[i] + h[j])
             f = K.w(CUBIC, r[j], hb, 3) / K.w(CUBIC, 1.0, hb, 3)
-            ref[i] += m[j] * f ** 4 * 0.5 * (gi + gj) * (R[i] + R[j]) @ xij[j]
+            b = f ** 4 * 0.5 * (gi + gj) * (R[i] + R[j]) @ xij[j]
+            ref[i] += m[j] * b
+            qref[i] -= 0.5 * m[j] * b @ (v[i] - v[j])
     _close(a1 - a0, ref, 1e-10)
-    assert np.array_equal(q0, q1)
+    _close(q1 - q0, qref, 1e-9)
+    # energy balance of the artificial stress: the kinetic power it delivers is taken from heat
+    assert abs((m[:, None] * (a1 - a0) * v).sum() + (m * (q1 - q0)).sum()) <= 1e-12 * (
+        m[:, None] * np.abs((a1 - a0) * v)).sum()
     tot = (m[:, None] * (a1 - a0)).sum(axis=0)
     assert np.all(np.abs(tot) <= 1e-12 * (m[:, None] * np.abs(a1 - a0)).sum(axis=0))
 
@@ -239,7 +247,7 @@ def test_xsph_against_a_direct_sum():
     P = _pack(d, False)
     hl = d["hl"]
     dv = np.zeros((n, 3))
-    pairs.xsph(n, P, hl.order, hl.sstart, hl.nbr, hl.cnt, 0.5, dv)
+    pairs.xsph(n, P, hl.order, hl.sstart, hl.off, hl.nb, 0.5, dv)
     ref = np.zeros((n, 3))
     for i in range(n):
         for j in range(n):

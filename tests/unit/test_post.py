@@ -80,3 +80,33 @@ def test_paper_tables_data_integrity():
             e = 100 * (row[q] - fem[q]) / fem[q]
             tol = 0.03 if (form, q) == ("FORM_3", "head_ux_max") else 0.011  # the one misprint noted in §1.4
             assert abs(e - row["er_pct"][q]) < tol, (form, q, e)
+
+
+def test_clumping_metric_on_known_lattices():
+    g = np.arange(10) + 0.5
+    x = np.stack(np.meshgrid(g, g, g, indexing="ij"), axis=-1).reshape(-1, 3) * 2.0  # pitch 2
+    sp = np.full(len(x), 2.0)
+    c = metrics.clumping(x, sp)
+    assert c["count"] == 1000 and c["nn_min"] == pytest.approx(1.0) and c["nn_cov"] == pytest.approx(0.0, abs=1e-12)
+    assert c["paired_fraction"] == 0.0 and c["clumped_fraction"] == 0.0
+    # move particle 0 towards its +x neighbour (index 100) to 0.8 mm: both have r = 0.4
+    y = x.copy()
+    y[0, 0] = y[100, 0] - 0.8
+    c = metrics.clumping(y, sp)
+    assert c["nn_min"] == pytest.approx(0.4) and c["clumped_fraction"] == pytest.approx(2 / 1000)
+    assert c["paired_fraction"] == pytest.approx(2 / 1000)
+    # interior: 2 spacings from every face leaves the 6 x 6 x 6 core; six margins select per face
+    assert metrics.interior(x, sp, 2.0).sum() == 6 ** 3
+    assert metrics.interior(x, sp, (0, 2, 0, 0, 0, 0)).sum() == 8 * 100
+    assert metrics.clumping(y, sp, metrics.interior(x, sp, 2.0))["clumped_fraction"] == 0.0
+
+
+def test_mesh_clumping_reads_the_field_state(short_run):
+    import meshio
+
+    st = metrics.field_states(short_run)
+    assert st[0][0] == 0.0 and [t for t, _ in st] == sorted(t for t, _ in st)
+    c = metrics.mesh_clumping(meshio.read(st[0][1]))
+    # the initial Taylor-bar lattice (1 mm, cell-centred): every nearest neighbour at one pitch
+    assert c["count"] == 4000 and c["nn_min"] == pytest.approx(1.0) and c["nn_cov"] == pytest.approx(0.0, abs=1e-9)
+    assert metrics.run_metrics(short_run)["clumped_fraction"] == 0.0

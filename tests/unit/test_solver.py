@@ -139,8 +139,10 @@ def test_stop_reasons_and_exit_codes(tmp_path):
     assert (out / "glstat.csv").read_text().count("\n") >= 2
 
 
-def test_skin_lists_give_exactly_the_every_cycle_result():
-    """Verlet lists with a skin are exact: bit-identical to rebuilding the lists every cycle."""
+def test_skin_lists_give_the_every_cycle_result():
+    """Verlet lists with a skin hold every interacting pair: the run equals one that rebuilds the lists
+    at every cycle up to the order of the additions (the slab colouring of sph.pairs depends on the
+    positions at the build, so the pairs are summed in another order: round-off, 1e-12 relative)."""
     sets = ["CONTROL_TERMINATION.ENDCYC=40"]
     a = SPHRun(api.build(DECKS / "taylor_bar.yaml", sets)[1])
     ra = a.run()
@@ -148,8 +150,11 @@ def test_skin_lists_give_exactly_the_every_cycle_result():
     b.cache.skin = 0.0  # rebuild at every cycle
     rb = b.run()
     assert rb.neighbour_builds == 41 and ra.neighbour_builds < 41
-    assert np.array_equal(ra.state.x, rb.state.x) and np.array_equal(ra.state.v, rb.state.v)
-    assert np.array_equal(ra.state.s, rb.state.s) and np.array_equal(ra.state.e, rb.state.e)
+    for name in ("v", "s", "e"):
+        u, w = getattr(ra.state, name), getattr(rb.state, name)
+        assert np.abs(u - w).max() <= 1e-12 * np.abs(w).max(), name
+    disp = rb.state.x - rb.state.x0
+    assert np.abs(ra.state.x - rb.state.x).max() <= 1e-12 * np.abs(disp).max()
 
 
 SMALL = """

@@ -15,7 +15,8 @@ def test_every_committed_case_loads():
     for n in names:
         case = V.load_case(n)
         for spec in case["runs"].values():
-            assert (ROOT / spec["deck"]).exists(), spec["deck"]
+            path = spec["generate"][0] if "generate" in spec else spec["deck"]
+            assert (ROOT / path).exists(), path
         assert case.get("reference") in case["runs"] or "reference_values" in case
 
 
@@ -38,3 +39,18 @@ def test_case_run_table_verdicts_report(tmp_path):
     assert any("peak_wall_force" in s and "FAIL" in s for s in v)
     text = V.report([case], [tab], [dirs], path=tmp_path / "report.md")
     assert "## tiny elastic bar" in text and "Er. [%]" in text and (tmp_path / "report.md").exists()
+
+
+def test_generated_deck_of_a_case(tmp_path):
+    from sphrun.deck import load_deck
+    from sphrun.errors import DeckError
+
+    case = {"name": "gen", "runs": {"c": {"generate": ["validation/cases/tensile_block.py", "--rate=-1e3",
+                                                       "--n", "10", "4", "4"]}}}
+    deck = V.deck_of(case, "c", runs_dir=tmp_path)
+    assert deck == tmp_path / "gen" / "c.k"
+    d = load_deck(deck)
+    assert len(d.first("NODE").rows) == 160 and "compression" in d.title
+    bad = {"name": "gen", "runs": {"c": {"generate": ["validation/cases/tensile_block.py", "--mode", "shear"]}}}
+    with pytest.raises(DeckError, match="tensile_block.py failed"):
+        V.deck_of(bad, "c", runs_dir=tmp_path)

@@ -30,3 +30,18 @@ REGISTRY.add(Keyword("INITIAL_VELOCITY_GENERATION", (
          I("IRIGID", 0, "rigid-body option (no effect)"), label="card 2"),
 ), "Initial velocity v = (VX, VY, VZ) + OMEGA n x (x - xc) of a part, part set or node set.", G,
     repeat=True))
+
+# *INITIAL_VELOCITY_NODE is not in the shared keyword reference; layout of the LS-DYNA Keyword Manual
+# (R16 Vol I): one card per node, NID (I10), VX VY VZ VXR VYR VZR (F10), ICID (I10).
+REGISTRY.add(Keyword("INITIAL_VELOCITY_NODE", (),
+                     "Initial velocity of individual nodes (SPH particles or element nodes), one card per node. "
+                     "Applied after *INITIAL_VELOCITY and *INITIAL_VELOCITY_GENERATION, so a listed node keeps "
+                     "its own velocity.", G,
+                     rows=card(I("NID", None, "node id (an SPH particle or an element node)", required=True, gt=0),
+                               F("VX", 0.0, "x velocity"), F("VY", 0.0, "y velocity"), F("VZ", 0.0, "z velocity"),
+                               F("VXR", 0.0, "x angular velocity (no effect: SPH and solid nodes have no "
+                                             "rotational dofs)"),
+                               F("VYR", 0.0, "y angular velocity (no effect)"),
+                               F("VZR", 0.0, "z angular velocity (no effect)"),
+                               I("ICID", 0, "local coordinate system (not supported if > 0)"), label="node card"),
+                     row_id_field="NID"))
