@@ -61,10 +61,8 @@ def compile_and_startup() -> tuple[float, float]:
 
 def state_bytes(run) -> int:
     """Bytes of the solver's per-particle arrays: state, scratch, the neighbour lists (all their
-    entries), the skin cache and the packed table of a pair pass (allocated per pass)."""
+    entries), the skin cache and the packed tables of the pair passes."""
     import numpy as np
-
-    from .sph import pairs
 
     total = 0
     seen = set()
@@ -76,8 +74,7 @@ def state_bytes(run) -> int:
                     len(v) in (run.n, run.n + 1) or obj is run.lists):
                 seen.add(id(v))
                 total += v.nbytes
-    ncol = pairs.NCOL_AS if run.model.control.as_eps > 0 else pairs.NCOL
-    return total + 8 * ncol * run.n
+    return total + sum(t.nbytes for t in run._tables.values())
 
 
 def run_case(name: str, sets: list[str], cycles: int) -> dict:
@@ -100,9 +97,64 @@ def run_case(name: str, sets: list[str], cycles: int) -> dict:
             "neighbour_builds": res.neighbour_builds}
 
 
+def profile_case(sets: list[str], cycles: int) -> dict:
+    """Milliseconds per cycle of each stage of the paper case, with its outputs written (histories
+    and d3plot fields to a temporary directory): search (neighbour lists), rates (velocity-gradient
+    pass), material, state (density, energy, h), forces (force pass incl. artificial stress and
+    viscosity), constraints (SPC, walls), output (writers), integration (the rest: kick, drift, time
+    step, sums)."""
+    import contextlib
+
+    from . import api, materials
+    from .output import Writers
+    from .solver import loop
+
+    model = api.build(DECK, sets + [f"CONTROL_TERMINATION.ENDCYC={cycles}"])[1]
+    acc: dict[str, float] = {}
+
+    def timed(key, fn):
+        def wrapper(*a, **k):
+            t = time.perf_counter()
+            try:
+                return fn(*a, **k)
+            finally:
+                acc[key] = acc.get(key, 0.0) + time.perf_counter() - t
+        return wrapper
+
+    run = loop.SPHRun(model)
+    for key, name in (("search", "neighbours"), ("rate_pass", "rate_pass"), ("forces", "force_pass"),
+                      ("constraints", "constraints")):
+        setattr(run, name, timed(key, getattr(run, name)))
+    with tempfile.TemporaryDirectory() as out, contextlib.ExitStack() as stack:
+        orig_update, orig_vg = materials.update, loop.pairs.velocity_gradient
+        materials.update = timed("material", orig_update)
+        loop.pairs.velocity_gradient = timed("rates", orig_vg)
+        stack.callback(setattr, materials, "update", orig_update)
+        stack.callback(setattr, loop.pairs, "velocity_gradient", orig_vg)
+        writers = Writers(model, api.prepare_outdir(Path(out) / "run", True), {"deck": str(DECK)}, fields=True)
+        writers.step = timed("output", writers.step)
+        t0 = time.perf_counter()
+        res = run.run(writers)
+        wall = time.perf_counter() - t0
+    c = max(res.cycles, 1)
+    prof = {
+        "search": acc.get("search", 0.0),
+        "rates": acc.get("rates", 0.0),
+        "material": acc.get("material", 0.0),
+        "state": acc.get("rate_pass", 0.0) - acc.get("rates", 0.0) - acc.get("material", 0.0),
+        "forces": acc.get("forces", 0.0),
+        "constraints": acc.get("constraints", 0.0),
+        "output": acc.get("output", 0.0),
+    }
+    prof["integration"] = wall - sum(prof.values())
+    out = {k: round(1e3 * v / c, 4) for k, v in prof.items()}
+    out["total"] = round(1e3 * wall / c, 4)
+    return out
+
+
 def bench(quick: bool = False, cases: list[str] | None = None) -> list[dict]:
     names = cases or (["taylor_bar_4k"] if quick else list(CASES))
-    cycles = {"taylor_bar_4k": 20 if quick else 400, "taylor_bar_32k": 100, "taylor_bar_256k": 20}
+    cycles = {"taylor_bar_4k": 20 if quick else 400, "taylor_bar_32k": 200, "taylor_bar_256k": 50}
     cold, warm = compile_and_startup()
     out = []
     for name in names:
@@ -110,6 +162,8 @@ def bench(quick: bool = False, cases: list[str] | None = None) -> list[dict]:
         r["rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
         r["compile_s"] = cold
         r["startup_s"] = warm
+        if name == "taylor_bar_4k":  # where the time goes (a separate run, with outputs)
+            r["profile_ms_per_cycle"] = profile_case(CASES[name], cycles[name])
         out.append(r)
     return out
 

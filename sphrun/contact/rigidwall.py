@@ -313,3 +313,21 @@ def moving_wall_step(w, ws, dt: float, t: float, point_sets) -> None:
             ws.velocity = float(u_final)
     ws.position += dt * ws.velocity
     ws.kinetic_energy = 0.5 * ws.mass * ws.velocity ** 2
+
+
+@njit(cache=True)
+def rest_velocity(x, a, v, thick, active, idx, point, normal, dt):
+    """Reported velocity of points resting on a wall: an active point at the contact distance
+    (gap ≤ 1e-9 t_k) whose acceleration points into the wall drops that part of ½Δt a from v."""
+    for q in range(len(idx)):
+        k = idx[q]
+        if not active[k]:
+            continue
+        gap = ((x[k, 0] - point[0]) * normal[0] + (x[k, 1] - point[1]) * normal[1]
+               + (x[k, 2] - point[2]) * normal[2]) - thick[k]
+        an = a[k, 0] * normal[0] + a[k, 1] * normal[1] + a[k, 2] * normal[2]
+        if gap <= 1e-9 * thick[k] and an < 0.0:
+            f = 0.5 * dt * an
+            v[k, 0] -= f * normal[0]
+            v[k, 1] -= f * normal[1]
+            v[k, 2] -= f * normal[2]

@@ -39,7 +39,7 @@ from dataclasses import dataclass
 import numpy as np
 
 from .. import kernels, materials
-from ..contact.rigidwall import apply_wall, moving_wall_step, wall_kinetic_energy, wall_point
+from ..contact.rigidwall import apply_wall, moving_wall_step, rest_velocity, wall_kinetic_energy, wall_point
 from ..contact.symmetry import build_ghosts, refresh_ghosts
 from ..errors import SolverError
 from ..model.model import SOLID, SPH, Model
@@ -131,9 +131,14 @@ class SPHRun:
         self.L = np.zeros((n, 3, 3))
         self.heat = np.zeros(n)
         self._w_old = np.zeros(n)
+        self._sums = np.zeros(6)
+        self._tables: dict[int, np.ndarray] = {}  # packed tables of the pair passes, by width
         self.c = np.zeros(n)
         h_ref = float(self.h0[self.h0 > 0].min()) if n and (self.h0 > 0).any() else 1.0
-        self.skin = 0.15 * h_ref  # Verlet skin (see NeighbourCache): exact lists, fewer rebuilds
+        # Verlet skin (see NeighbourCache): exact lists, fewer rebuilds. 0.3 h: the pair passes reject the
+        # extra entries before the square root, so halving the builds of 0.15 h (Taylor bar: 50 -> 26 in
+        # 400 cycles) costs little (bench/README.md)
+        self.skin = 0.3 * h_ref
         self.cache = NeighbourCache(c.ncbs, self.skin)
         self.width = max(int(c.nmneigh), 8)
         self.lists = None  # sph.neighbours.HalfLists (each pair once, slab colouring)
@@ -210,7 +215,9 @@ class SPHRun:
             R = np.empty((len(x), 6))
             pairs.artificial_stress(len(x), s, p, rho, self.model.control.as_eps, R)
         ncol = pairs.NCOL_AS if stress and len(self._R) else pairs.NCOL
-        P = np.empty((len(x), ncol))
+        P = self._tables.get(ncol)
+        if P is None or P.shape[0] != len(x):  # kept between passes (no fresh pages every pass)
+            P = self._tables[ncol] = np.empty((len(x), ncol))
         pairs.pack(len(x), x, v, m, rho, h, kid, s, p, c, it, sp, fluid, R, P)
         return P
 
@@ -336,12 +343,8 @@ class SPHRun:
             k = w.particles
             if not len(k) or not (w.birth <= st.t <= w.death):
                 continue
-            n = np.asarray(w.normal)
-            gap = (st.x[k] - wall_point(w, st.walls[j])) @ n - self.thick[k]
-            an = st.a[k] @ n
-            sel = (gap <= 1e-9 * self.thick[k]) & (an < 0.0) & st.active[k]
-            if sel.any():
-                st.v[k[sel]] -= 0.5 * dt * an[sel, None] * n
+            rest_velocity(st.x, st.a, st.v, self.thick, st.active, k, np.asarray(wall_point(w, st.walls[j]), float),
+                          np.asarray(w.normal, float), dt)
 
     def fix_spc_acceleration(self) -> None:
         """Constrained dofs have zero acceleration (so the reported velocity is zero too)."""
@@ -401,13 +404,25 @@ class SPHRun:
     def sums(self) -> None:
         st = self.state
         act = st.active
-        m = self.mass
-        ke_i = 0.5 * m * (st.v ** 2).sum(axis=1)
-        st.kinetic_energy = float(ke_i[act].sum())
-        st.internal_energy = float((m * st.e)[act].sum())
+        out = self._sums
+        ke = ie = mt = 0.0
+        mom = np.zeros(3)
+        for ps, part in zip(st.parts, self.model.parts):  # the SPH particles are stored part by part
+            if part.kind != SPH:
+                continue
+            steps.slice_sums(part.start, part.stop, self.mass, st.v, st.e, act, out)
+            ps.kinetic_energy = float(out[0])
+            ps.internal_energy = float(out[1])
+            ps.momentum = out[2:5].copy()
+            ps.mass = float(out[5])
+            ps.rigid_body_velocity = ps.momentum / ps.mass if ps.mass > 0 else np.zeros(3)
+            ke += ps.kinetic_energy
+            ie += ps.internal_energy
+            mom += ps.momentum
+            mt += ps.mass
+        st.kinetic_energy = ke
+        st.internal_energy = ie
         st.stonewall_energy = float(sum(w.energy for w in st.walls))
-        mt = float(m[act].sum())
-        mom = (m[act, None] * st.v[act]).sum(axis=0)
         if self.fem is not None:  # nodes and hexahedra (also fills the solid parts' PartSums)
             ke_f, ie_f, hg_f, mom_f, m_f = self.fem.sums()
             st.kinetic_energy += ke_f
@@ -417,16 +432,6 @@ class SPHRun:
             mt += m_f
         st.kinetic_energy += wall_kinetic_energy(self.model.walls, st.walls)  # moving rigid walls, ½ M u²
         st.global_velocity = mom / mt if mt > 0 else np.zeros(3)
-        for ps, part in zip(st.parts, self.model.parts):
-            if part.kind != SPH:
-                continue
-            sl = slice(part.start, part.stop)
-            a = act[sl]
-            ps.kinetic_energy = float(ke_i[sl][a].sum())
-            ps.internal_energy = float((m[sl] * st.e[sl])[a].sum())
-            ps.momentum = (m[sl][a, None] * st.v[sl][a]).sum(axis=0)
-            ps.mass = float(m[sl][a].sum())
-            ps.rigid_body_velocity = ps.momentum / ps.mass if ps.mass > 0 else np.zeros(3)
 
     # -- the loop ------------------------------------------------------------------------------------
     def run(self, writers=None, observer=None) -> RunResult:

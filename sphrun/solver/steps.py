@@ -56,3 +56,19 @@ def sph_time_step(n, inter, c, v, h):
                 best = d
                 k = i
     return best, k
+
+
+@njit(cache=True)
+def slice_sums(start, stop, m, v, e, act, out):
+    """out = [kinetic energy, internal energy, momentum x, y, z, mass] of the active points of a slice."""
+    for a in range(6):
+        out[a] = 0.0
+    for i in range(start, stop):
+        if act[i]:
+            mi = m[i]
+            out[0] += 0.5 * mi * (v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1] + v[i, 2] * v[i, 2])
+            out[1] += mi * e[i]
+            out[2] += mi * v[i, 0]
+            out[3] += mi * v[i, 1]
+            out[4] += mi * v[i, 2]
+            out[5] += mi

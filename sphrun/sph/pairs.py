@@ -47,10 +47,10 @@ from .rates import guarded_inverse
 
 # columns of the packed particle table
 CX, CV, CS = 0, 3, 6  # x (3), v (3), S (6: 00 11 22 01 02 12)
-CM, CRI, CH, CHI, CGF, CAK, CC, CDP, CK, CRHO = 12, 13, 14, 15, 16, 17, 18, 19, 20, 21
-CR = 22  # artificial stress R (6), present when ``ncol`` = NCOL_AS
-NCOL = 22
-NCOL_AS = 28
+CM, CRI, CH, CHI, CGF, CAK, CC, CDP, CK, CRHO, CKAP = 12, 13, 14, 15, 16, 17, 18, 19, 20, 21, 22
+CR = 23  # artificial stress R (6), present when ``ncol`` = NCOL_AS
+NCOL = 23
+NCOL_AS = 29
 
 
 @njit(cache=True, inline="never")
@@ -66,6 +66,17 @@ def _dth(kid, q):
         w = max(1.0 - q, 0.0)
         return 3.0 * w * w - 0.75 * u * u
     return _dth_other(kid, q)
+
+
+@njit(cache=True, inline="always")
+def _outside(P, i, j, r2, symmetric):
+    """True when the pair's kernels vanish at r² (beyond max κ_i h_i, κ_j h_j, or max κ · h̄): a cheap
+    reject of the skin's extra list entries before the square root (no result changes)."""
+    if symmetric:
+        rc = max(P[i, CKAP], P[j, CKAP]) * 0.5 * (P[i, CH] + P[j, CH])
+    else:
+        rc = max(P[i, CKAP] * P[i, CH], P[j, CKAP] * P[j, CH])
+    return r2 >= rc * rc
 
 
 @njit(cache=True, inline="always")
@@ -117,6 +128,7 @@ def pack(n, x, v, m, rho, h, kid, s, p, c, inter, spacing, fluid, R, P):
         P[i, CDP] = spacing[i]
         P[i, CK] = kid[i]
         P[i, CRHO] = rho[i]
+        P[i, CKAP] = support(kid[i])
         if has_r:
             for a in range(6):
                 P[i, CR + a] = R[i, a]
@@ -226,7 +238,7 @@ def forces(n_real, P, order, sstart, off, nb, av_alpha, av_beta, symmetric, flui
                     dy = P[i, 1] - P[j, 1]
                     dz = P[i, 2] - P[j, 2]
                     r2 = dx * dx + dy * dy + dz * dz
-                    if r2 == 0.0:
+                    if r2 == 0.0 or _outside(P, i, j, r2, symmetric):
                         continue
                     r = np.sqrt(r2)
                     gi, gj = _gpair(P, i, j, r, symmetric)
@@ -337,7 +349,7 @@ def moment_matrices(n_real, P, order, sstart, off, nb, symmetric, fluid, M, nc):
                     dy = P[i, 1] - P[j, 1]
                     dz = P[i, 2] - P[j, 2]
                     r2 = dx * dx + dy * dy + dz * dz
-                    if r2 == 0.0:
+                    if r2 == 0.0 or _outside(P, i, j, r2, symmetric):
                         continue
                     gi, gj = _gpair(P, i, j, np.sqrt(r2), symmetric)
                     xx = dx * dx
@@ -400,7 +412,7 @@ def velocity_gradient(n_real, P, order, sstart, off, nb, symmetric, fluid, renor
                     dy = P[i, 1] - P[j, 1]
                     dz = P[i, 2] - P[j, 2]
                     r2 = dx * dx + dy * dy + dz * dz
-                    if r2 == 0.0:
+                    if r2 == 0.0 or _outside(P, i, j, r2, symmetric):
                         continue
                     gi, gj = _gpair(P, i, j, np.sqrt(r2), symmetric)
                     d0 = P[j, 3] - P[i, 3]
