@@ -100,6 +100,7 @@ class SPHRun:
             self.death_t[sl] = min(p.section.death, c.sph_death)
             self.part_ids[sl] = p.pid
             self.props.append((p, materials.pack(p.material, p.eos)))
+        self.all_cubic = bool(n) and bool(np.all(self.kid == kernels.CUBIC))  # vectorised passes
         self.kappa = np.array([kernels.support(int(k)) for k in self.kid]) if n else np.zeros(0)
         self.thick = 0.5 * P.spacing  # contact thickness: half the particle spacing (generator pitch)
         st = State()
@@ -251,8 +252,12 @@ class SPHRun:
         # B of the rate pass at these positions is reused (h and rho moved by one step's O(dt) change)
         B = self.renorm_matrices(inter, P, reuse=True) if F.renormalise else _NO_B
         hl = self.lists
-        pairs.forces(self.n, P, hl.order, hl.sstart, hl.off, hl.nb, ctl.av_alpha, ctl.av_beta, F.symmetric_h,
-                     F.fluid, F.renormalise, B, ctl.as_n, st.a, self.heat)
+        if self.all_cubic and not len(self._R):  # the vectorised pass (same equations)
+            pairs.forces_cubic(self.n, P, hl.order, hl.sstart, hl.off, hl.nb, ctl.av_alpha, ctl.av_beta,
+                               F.symmetric_h, F.fluid, F.renormalise, B, max(hl.maxrow, 1), st.a, self.heat)
+        else:
+            pairs.forces(self.n, P, hl.order, hl.sstart, hl.off, hl.nb, ctl.av_alpha, ctl.av_beta, F.symmetric_h,
+                         F.fluid, F.renormalise, B, ctl.as_n, st.a, self.heat)
         st.a[~inter] = 0.0
         self.heat[~inter] = 0.0
 
@@ -286,8 +291,12 @@ class SPHRun:
         P = self.table(inter, F.fluid, False)
         B = self.renorm_matrices(inter, P, reuse=False) if F.renormalise else _NO_B
         hl = self.lists
-        pairs.velocity_gradient(self.n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid,
-                                F.renormalise, B, self.L)
+        if self.all_cubic:
+            pairs.velocity_gradient_cubic(self.n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid,
+                                          F.renormalise, B, max(hl.maxrow, 1), self.L)
+        else:
+            pairs.velocity_gradient(self.n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid,
+                                    F.renormalise, B, self.L)
         L = self.L
         n = self.n
         w_old = self._w_old

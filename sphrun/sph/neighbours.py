@@ -1,23 +1,26 @@
-"""Neighbour search: bucket sort into cells, fixed-width neighbour lists grown on overflow.
+"""Neighbour search: bucket sort into cells, half lists (each pair once) or full lists.
 
 Algorithm (sph-theory §7): particles (real and symmetry ghosts) are binned into cubic cells of side
-``cell`` ≥ the largest search radius; a counting sort gives, per cell, a contiguous run of particle
-indices. For every *real* interacting particle i the 27 surrounding cells are scanned and j is
-accepted when
+half the largest search radius; a counting sort gives, per cell, a contiguous run of particle
+indices (and cell-ordered copies of their positions). For every *real* interacting particle i the
+5³ surrounding cells are scanned and j is accepted when
 
     r_ij < max(κ_i h_i, κ_j h_j) + skin,
 
 κ the support radius of each particle's kernel in units of h (2 cubic, 3 quintic, ...). With
-CONTROL_SPH CONT = 1 pairs of different parts are skipped. The lists are gather-form (every i has
-its own full list, i writes only row i), so the search runs in parallel without races and the
-result does not depend on the thread count. Each row is sorted by j, so the pair loops sum in a
-deterministic order.
+CONTROL_SPH CONT = 1 pairs of different parts are skipped. Each particle fills only its own row, so
+the search runs in parallel without races and the result does not depend on the thread count. Each
+row is sorted by j.
 
-The rows have a fixed width (an ELLPACK-style padded array rather than CSR: one pass, no prefix
-sum, rows aligned for the gather loops; CONTROL_SPH NMNEIGH is only the first guess): if a particle
-has more neighbours the search reports the largest count and :func:`search` repeats it with a
-wider array; a width far above the largest count is trimmed, so memory follows the actual
-neighbour count. Indices are int32.
+The solver uses half lists (:func:`half_lists`): a pair is kept once, in the row of the particle
+whose slab comes first (slabs one search radius thick along the body's longest axis; within a slab
+the lower index), with ghosts always kept as neighbours of real particles; the rows are stored
+compressed (int32 entries and offsets) with the slab colouring :mod:`sphrun.sph.pairs` runs on.
+Full lists (:func:`search` without ``slab``) serve the gather-form reference loops and the tests.
+
+The rows are found in a padded array (ELLPACK-style; CONTROL_SPH NMNEIGH is only the first guess):
+if a particle has more neighbours the search reports the largest count and repeats with a wider
+array; a width far above the largest count is trimmed. Indices are int32.
 
 NCBS and the skin: the lists are rebuilt as soon as the skin could be exhausted
 (:class:`NeighbourCache` tracks the largest displacement relative to the mean and the largest
@@ -84,12 +87,14 @@ def _sorted_copies(x, reach, order, slab, n_real):
 
 
 @njit(cache=True, parallel=True)
-def _search(x, reach, part, use_i, n_real, cont, skin, cell, lo, nc, start, order, xs, rs, ks, nbr, cnt, slab):
+def _search(x, reach, part, use_i, n_real, cont, skin, cell, sub, lo, nc, start, order, xs, rs, ks, nbr, cnt, slab):
     """Fill ``nbr[i, :cnt[i]]`` for real particles; returns the largest count (may exceed the width).
 
     ``slab`` empty: full lists; else half lists: j is kept when its key (slab, index) is larger than
     i's (the pair stays in the row of the earlier slab, within a slab of the lower index); ghosts
-    (j >= n_real) are always kept. ``xs, rs, ks`` are the candidates in cell order (_sorted_copies)."""
+    (j >= n_real) are always kept. ``xs, rs, ks`` are the candidates in cell order (_sorted_copies);
+    cells are ``cell`` wide, at least 1/``sub`` of the largest search radius, so ±``sub`` cells are
+    scanned (sub = 2: a 5³ block of half-size cells holds ~58 % of the candidates of 3³ full ones)."""
     half = len(slab) > 0
     ntot = x.shape[0]
     width = nbr.shape[1]
@@ -106,11 +111,11 @@ def _search(x, reach, part, use_i, n_real, cont, skin, cell, lo, nc, start, orde
             ix = min(max(int((xi0 - lo[0]) / cell), 0), nc[0] - 1)
             iy = min(max(int((xi1 - lo[1]) / cell), 0), nc[1] - 1)
             iz = min(max(int((xi2 - lo[2]) / cell), 0), nc[2] - 1)
-            for jx in range(max(ix - 1, 0), min(ix + 2, nc[0])):
-                for jy in range(max(iy - 1, 0), min(iy + 2, nc[1])):
+            for jx in range(max(ix - sub, 0), min(ix + sub + 1, nc[0])):
+                for jy in range(max(iy - sub, 0), min(iy + sub + 1, nc[1])):
                     k0 = (jx * nc[1] + jy) * nc[2]
                     # the z-neighbour cells of one (jx, jy) column are contiguous in cell order
-                    for a in range(start[k0 + max(iz - 1, 0)], start[k0 + min(iz + 2, nc[2])]):
+                    for a in range(start[k0 + max(iz - sub, 0)], start[k0 + min(iz + sub + 1, nc[2])]):
                         if ks[a] <= ki:
                             continue
                         j = order[a]
@@ -143,7 +148,8 @@ class HalfLists:
     ``nb[off[i]:off[i + 1]]`` the kept neighbours of real particle i (int32, ascending); ``order``
     the real particles sorted by slab (stable, so by index within a slab), ``sstart[s]:sstart[s + 1]``
     the run of slab s in ``order``; ``axis`` the slab axis, ``cell`` the slab thickness (≥ every
-    listed pair distance); ``width`` the padded row width the search needed (its next first guess).
+    listed pair distance); ``width`` the padded row width the search needed (its next first guess),
+    ``maxrow`` the longest row.
     """
 
     off: np.ndarray
@@ -153,6 +159,7 @@ class HalfLists:
     axis: int
     cell: float
     width: int
+    maxrow: int = 0
 
     def rows(self) -> list[np.ndarray]:
         """The rows as a list of arrays (tests, diagnostics)."""
@@ -187,7 +194,8 @@ def half_lists(x: np.ndarray, reach: np.ndarray, part: np.ndarray, use: np.ndarr
     off = np.zeros(n_real + 1, dtype=np.int64)
     np.cumsum(cnt, out=off[1:])
     nb = _compress(nbr, cnt, off)
-    return HalfLists(off, nb, order.astype(np.int32), sstart, axis, cell, int(nbr.shape[1]))
+    return HalfLists(off, nb, order.astype(np.int32), sstart, axis, cell, int(nbr.shape[1]),
+                     int(cnt.max()) if len(cnt) else 0)
 
 
 @njit(cache=True, parallel=True)
@@ -211,7 +219,8 @@ def search(x: np.ndarray, reach: np.ndarray, part: np.ndarray, use: np.ndarray, 
     if n == 0 or n_real == 0:
         return np.zeros((n_real, max(width, 1)), dtype=np.int32), np.zeros(n_real, dtype=np.int32)
     slab_arr = np.zeros(0, dtype=np.int64) if slab is None else np.ascontiguousarray(slab, dtype=np.int64)
-    cell = _cell_size(reach, use, skin)
+    sub = 2
+    cell = _cell_size(reach, use, skin) / sub
     if use.any():
         lo = x[use].min(axis=0) - 1e-9 * cell
         hi = x[use].max(axis=0)
@@ -227,8 +236,8 @@ def search(x: np.ndarray, reach: np.ndarray, part: np.ndarray, use: np.ndarray, 
     while True:
         nbr = np.empty((n_real, width), dtype=np.int32)
         cnt = np.zeros(n_real, dtype=np.int32)
-        worst = _search(x, reach, part, use_i, n_real, cont, skin, cell, lo, nc, start, order, xs, rs, ks, nbr,
-                        cnt, slab_arr)
+        worst = _search(x, reach, part, use_i, n_real, cont, skin, cell, sub, lo, nc, start, order, xs, rs, ks,
+                        nbr, cnt, slab_arr)
         if worst <= width:
             if width > 2 * worst + 16:  # NMNEIGH was generous: keep the memory O(actual neighbours)
                 nbr = np.ascontiguousarray(nbr[:, :int(worst * 1.25) + 8])

@@ -553,3 +553,267 @@ def inverse_moments(n_real, M, nc, min_nbr, cond_max, B, status):
     for i in prange(n_real):
         status[i] = guarded_inverse(M[i, 0], M[i, 1], M[i, 2], M[i, 3], M[i, 4], M[i, 5], nc[i], min_nbr, cond_max,
                                     B, i)
+
+
+# ---------------------------------------------------------------------------------------------------
+# Vectorised passes for models whose particles all use the cubic B-spline (the default SPHKERN 0)
+# and no artificial stress: per row, a branch-free loop over the neighbours computes every pair term
+# into short row buffers (the compiler turns it into SIMD gathers), then a scalar loop adds the j
+# sides. Same equations and the same order of additions per particle as the passes above up to the
+# fused multiply-adds the SIMD loop may use (round-off; tests/unit/test_pairs.py).
+
+
+@njit(cache=True, inline="always")
+def _dth_cubic(q):
+    u = max(2.0 - q, 0.0)
+    w = max(1.0 - q, 0.0)
+    return 3.0 * w * w - 0.75 * u * u
+
+
+@njit(cache=True, parallel=True, fastmath={"contract"})
+def forces_cubic(n_real, P, order, sstart, off, nb, av_alpha, av_beta, symmetric, fluid, renormalise, B, maxw,
+                 acc, heat):
+    """:func:`forces` for all-cubic models without artificial stress (``maxw`` ≥ the longest row)."""
+    for i in prange(n_real):
+        acc[i, 0] = 0.0
+        acc[i, 1] = 0.0
+        acc[i, 2] = 0.0
+        heat[i] = 0.0
+    nsl = len(sstart) - 1
+    ak = 1.0 / np.pi  # α of the cubic spline in 3D (h-scaling)
+    for ph in range(2):
+        for sk in prange((nsl - ph + 1) // 2):
+            sl = 2 * sk + ph
+            b0 = np.empty(maxw)
+            b1 = np.empty(maxw)
+            b2 = np.empty(maxw)
+            bq = np.empty(maxw)
+            for a in range(sstart[sl], sstart[sl + 1]):
+                i = order[a]
+                mi = P[i, CM]
+                if mi == 0.0:
+                    continue
+                o = off[i]
+                cnt = off[i + 1] - o
+                xi0 = P[i, 0]
+                xi1 = P[i, 1]
+                xi2 = P[i, 2]
+                vi0 = P[i, 3]
+                vi1 = P[i, 4]
+                vi2 = P[i, 5]
+                si0 = P[i, 6]
+                si1 = P[i, 7]
+                si2 = P[i, 8]
+                si3 = P[i, 9]
+                si4 = P[i, 10]
+                si5 = P[i, 11]
+                hi = P[i, CH]
+                hii = P[i, CHI]
+                gfi = P[i, CGF]
+                ci = P[i, CC]
+                rhoi = P[i, CRHO]
+                rii = P[i, CRI]
+                for k in range(cnt):  # branch free: SIMD
+                    j = nb[o + k]
+                    dx = xi0 - P[j, 0]
+                    dy = xi1 - P[j, 1]
+                    dz = xi2 - P[j, 2]
+                    r2 = dx * dx + dy * dy + dz * dz
+                    hj = P[j, CH]
+                    hb = 0.5 * (hi + hj)
+                    rc = 2.0 * (hb if symmetric else max(hi, hj))
+                    live = 1.0 if (r2 < rc * rc and r2 > 0.0 and P[j, CM] != 0.0) else 0.0
+                    r = np.sqrt(r2)
+                    ir = live / max(r, 1e-300)
+                    if symmetric:
+                        ib = 1.0 / hb
+                        ib2 = ib * ib
+                        gi = ak * ib2 * ib2 * _dth_cubic(r * ib) * ir
+                        gj = gi
+                    else:
+                        gi = gfi * _dth_cubic(r * hii) * ir
+                        gj = P[j, CGF] * _dth_cubic(r * P[j, CHI]) * ir
+                    fi = P[j, CRI] if fluid else 1.0
+                    fj = rii if fluid else 1.0
+                    vx = vi0 - P[j, 3]
+                    vy = vi1 - P[j, 4]
+                    vz = vi2 - P[j, 5]
+                    vr = min(vx * dx + vy * dy + vz * dz, 0.0)
+                    gb = 0.5 * (gi + gj)
+                    mu = hb * vr / (r2 + 0.01 * hb * hb)
+                    pg = (-av_alpha * 0.5 * (ci + P[j, CC]) * mu + av_beta * mu * mu) / (0.5 * (rhoi + P[j, CRHO])) * gb
+                    bq[k] = 0.5 * pg * vr
+                    if renormalise:
+                        wi = gi * fi
+                        wj = gj * fj
+                        ei0 = wi * (B[i, 0, 0] * dx + B[i, 0, 1] * dy + B[i, 0, 2] * dz)
+                        ei1 = wi * (B[i, 1, 0] * dx + B[i, 1, 1] * dy + B[i, 1, 2] * dz)
+                        ei2 = wi * (B[i, 2, 0] * dx + B[i, 2, 1] * dy + B[i, 2, 2] * dz)
+                        ej0 = wj * (B[j, 0, 0] * dx + B[j, 0, 1] * dy + B[j, 0, 2] * dz)
+                        ej1 = wj * (B[j, 1, 0] * dx + B[j, 1, 1] * dy + B[j, 1, 2] * dz)
+                        ej2 = wj * (B[j, 2, 0] * dx + B[j, 2, 1] * dy + B[j, 2, 2] * dz)
+                        b0[k] = (-pg * dx + si0 * ei0 + si3 * ei1 + si4 * ei2
+                                 + P[j, 6] * ej0 + P[j, 9] * ej1 + P[j, 10] * ej2)
+                        b1[k] = (-pg * dy + si3 * ei0 + si1 * ei1 + si5 * ei2
+                                 + P[j, 9] * ej0 + P[j, 7] * ej1 + P[j, 11] * ej2)
+                        b2[k] = (-pg * dz + si4 * ei0 + si5 * ei1 + si2 * ei2
+                                 + P[j, 10] * ej0 + P[j, 11] * ej1 + P[j, 8] * ej2)
+                    else:
+                        wi = gi * fi
+                        wj = gj * fj
+                        t00 = si0 * wi + P[j, 6] * wj
+                        t11 = si1 * wi + P[j, 7] * wj
+                        t22 = si2 * wi + P[j, 8] * wj
+                        t01 = si3 * wi + P[j, 9] * wj
+                        t02 = si4 * wi + P[j, 10] * wj
+                        t12 = si5 * wi + P[j, 11] * wj
+                        b0[k] = -pg * dx + (t00 * dx + t01 * dy + t02 * dz)
+                        b1[k] = -pg * dy + (t01 * dx + t11 * dy + t12 * dz)
+                        b2[k] = -pg * dz + (t02 * dx + t12 * dy + t22 * dz)
+                ai0 = 0.0
+                ai1 = 0.0
+                ai2 = 0.0
+                qi = 0.0
+                for k in range(cnt):
+                    j = nb[o + k]
+                    mj = P[j, CM]
+                    ai0 += mj * b0[k]
+                    ai1 += mj * b1[k]
+                    ai2 += mj * b2[k]
+                    qi += mj * bq[k]
+                    if j < n_real:
+                        acc[j, 0] -= mi * b0[k]
+                        acc[j, 1] -= mi * b1[k]
+                        acc[j, 2] -= mi * b2[k]
+                        heat[j] += mi * bq[k]
+                acc[i, 0] += ai0
+                acc[i, 1] += ai1
+                acc[i, 2] += ai2
+                heat[i] += qi
+
+
+@njit(cache=True, parallel=True, fastmath={"contract"})
+def velocity_gradient_cubic(n_real, P, order, sstart, off, nb, symmetric, fluid, renormalise, B, maxw, L):
+    """:func:`velocity_gradient` for all-cubic models (``maxw`` ≥ the longest row)."""
+    for i in prange(n_real):
+        for a in range(3):
+            for b in range(3):
+                L[i, a, b] = 0.0
+    nsl = len(sstart) - 1
+    ak = 1.0 / np.pi
+    for ph in range(2):
+        for sk in prange((nsl - ph + 1) // 2):
+            sl = 2 * sk + ph
+            dxb = np.empty(maxw)
+            dyb = np.empty(maxw)
+            dzb = np.empty(maxw)
+            fib = np.empty(maxw)
+            fjb = np.empty(maxw)
+            for a in range(sstart[sl], sstart[sl + 1]):
+                i = order[a]
+                mi = P[i, CM]
+                if mi == 0.0:
+                    continue
+                o = off[i]
+                cnt = off[i + 1] - o
+                xi0 = P[i, 0]
+                xi1 = P[i, 1]
+                xi2 = P[i, 2]
+                hi = P[i, CH]
+                hii = P[i, CHI]
+                gfi = P[i, CGF]
+                rii = P[i, CRI]
+                for k in range(cnt):  # branch free, no reductions: SIMD
+                    j = nb[o + k]
+                    dx = xi0 - P[j, 0]
+                    dy = xi1 - P[j, 1]
+                    dz = xi2 - P[j, 2]
+                    r2 = dx * dx + dy * dy + dz * dz
+                    hj = P[j, CH]
+                    hb = 0.5 * (hi + hj)
+                    rc = 2.0 * (hb if symmetric else max(hi, hj))
+                    mj = P[j, CM]
+                    live = 1.0 if (r2 < rc * rc and r2 > 0.0 and mj != 0.0) else 0.0
+                    r = np.sqrt(r2)
+                    ir = live / max(r, 1e-300)
+                    if symmetric:
+                        ib = 1.0 / hb
+                        ib2 = ib * ib
+                        gi = ak * ib2 * ib2 * _dth_cubic(r * ib) * ir
+                        gj = gi
+                    else:
+                        gi = gfi * _dth_cubic(r * hii) * ir
+                        gj = P[j, CGF] * _dth_cubic(r * P[j, CHI]) * ir
+                    fib[k] = mj * (rii if fluid else P[j, CRI]) * gi
+                    fjb[k] = mi * (P[j, CRI] if fluid else rii) * gj
+                    dxb[k] = dx
+                    dyb[k] = dy
+                    dzb[k] = dz
+                vi0 = P[i, 3]
+                vi1 = P[i, 4]
+                vi2 = P[i, 5]
+                l00 = 0.0
+                l01 = 0.0
+                l02 = 0.0
+                l10 = 0.0
+                l11 = 0.0
+                l12 = 0.0
+                l20 = 0.0
+                l21 = 0.0
+                l22 = 0.0
+                for k in range(cnt):
+                    j = nb[o + k]
+                    dx = dxb[k]
+                    dy = dyb[k]
+                    dz = dzb[k]
+                    d0 = P[j, 3] - vi0
+                    d1 = P[j, 4] - vi1
+                    d2 = P[j, 5] - vi2
+                    if renormalise:
+                        ex = B[i, 0, 0] * dx + B[i, 0, 1] * dy + B[i, 0, 2] * dz
+                        ey = B[i, 1, 0] * dx + B[i, 1, 1] * dy + B[i, 1, 2] * dz
+                        ez = B[i, 2, 0] * dx + B[i, 2, 1] * dy + B[i, 2, 2] * dz
+                    else:
+                        ex = dx
+                        ey = dy
+                        ez = dz
+                    f = fib[k]
+                    e0 = d0 * f
+                    e1 = d1 * f
+                    e2 = d2 * f
+                    l00 += e0 * ex
+                    l01 += e0 * ey
+                    l02 += e0 * ez
+                    l10 += e1 * ex
+                    l11 += e1 * ey
+                    l12 += e1 * ez
+                    l20 += e2 * ex
+                    l21 += e2 * ey
+                    l22 += e2 * ez
+                    if j < n_real:
+                        if renormalise:
+                            ex = B[j, 0, 0] * dx + B[j, 0, 1] * dy + B[j, 0, 2] * dz
+                            ey = B[j, 1, 0] * dx + B[j, 1, 1] * dy + B[j, 1, 2] * dz
+                            ez = B[j, 2, 0] * dx + B[j, 2, 1] * dy + B[j, 2, 2] * dz
+                        f = fjb[k]
+                        e0 = d0 * f
+                        e1 = d1 * f
+                        e2 = d2 * f
+                        L[j, 0, 0] += e0 * ex
+                        L[j, 0, 1] += e0 * ey
+                        L[j, 0, 2] += e0 * ez
+                        L[j, 1, 0] += e1 * ex
+                        L[j, 1, 1] += e1 * ey
+                        L[j, 1, 2] += e1 * ez
+                        L[j, 2, 0] += e2 * ex
+                        L[j, 2, 1] += e2 * ey
+                        L[j, 2, 2] += e2 * ez
+                L[i, 0, 0] += l00
+                L[i, 0, 1] += l01
+                L[i, 0, 2] += l02
+                L[i, 1, 0] += l10
+                L[i, 1, 1] += l11
+                L[i, 1, 2] += l12
+                L[i, 2, 0] += l20
+                L[i, 2, 1] += l21
+                L[i, 2, 2] += l22

@@ -258,3 +258,28 @@ def test_xsph_against_a_direct_sum():
             ref[i] += 0.5 * m[j] / (0.5 * (rho[i] + rho[j])) * wb * (v[j] - v[i])
     _close(dv, ref, 1e-11)
     assert np.all(np.abs((m[:, None] * dv).sum(axis=0)) <= 1e-12 * (m[:, None] * np.abs(dv)).sum(axis=0))
+
+
+@pytest.mark.parametrize("form", RUNNING)
+def test_vectorised_cubic_passes_equal_the_general_passes(form):
+    """The SIMD passes for all-cubic models (pairs.forces_cubic / velocity_gradient_cubic) against the
+    general passes, every FORM, with non-interacting particles and ghost-like neighbours."""
+    F = forms.spec(form)
+    d = _case(seed=20 + form, mixed=False)
+    n, hl = d["n"], d["hl"]
+    B = _B_ref(d, F)[0] if F.renormalise else np.zeros((1, 3, 3))
+    P = _pack(d, F.fluid)
+    maxw = int(np.diff(hl.off).max())
+    assert hl.maxrow == maxw
+    L, L2 = np.zeros((n, 3, 3)), np.zeros((n, 3, 3))
+    pairs.velocity_gradient(n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid, F.renormalise, B, L)
+    pairs.velocity_gradient_cubic(n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid, F.renormalise,
+                                  B, maxw, L2)
+    _close(L2, L)
+    a, q, a2, q2 = np.zeros((n, 3)), np.zeros(n), np.zeros((n, 3)), np.zeros(n)
+    pairs.forces(n, P, hl.order, hl.sstart, hl.off, hl.nb, 1.0, 2.0, F.symmetric_h, F.fluid, F.renormalise, B, 4.0,
+                 a, q)
+    pairs.forces_cubic(n, P, hl.order, hl.sstart, hl.off, hl.nb, 1.0, 2.0, F.symmetric_h, F.fluid, F.renormalise, B,
+                       maxw, a2, q2)
+    _close(a2, a)
+    _close(q2, q)
