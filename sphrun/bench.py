@@ -105,6 +105,8 @@ def profile_case(sets: list[str], cycles: int) -> dict:
     step, sums)."""
     import contextlib
 
+    import numpy as np
+
     from . import api, materials
     from .output import Writers
     from .solver import loop
@@ -126,11 +128,13 @@ def profile_case(sets: list[str], cycles: int) -> dict:
                       ("constraints", "constraints")):
         setattr(run, name, timed(key, getattr(run, name)))
     with tempfile.TemporaryDirectory() as out, contextlib.ExitStack() as stack:
-        orig_update, orig_vg = materials.update, loop.pairs.velocity_gradient
+        orig_update = materials.update
         materials.update = timed("material", orig_update)
-        loop.pairs.velocity_gradient = timed("rates", orig_vg)
         stack.callback(setattr, materials, "update", orig_update)
-        stack.callback(setattr, loop.pairs, "velocity_gradient", orig_vg)
+        for name in ("velocity_gradient", "velocity_gradient_cubic"):  # the general and the SIMD pass
+            orig = getattr(loop.pairs, name)
+            setattr(loop.pairs, name, timed("rates", orig))
+            stack.callback(setattr, loop.pairs, name, orig)
         writers = Writers(model, api.prepare_outdir(Path(out) / "run", True), {"deck": str(DECK)}, fields=True)
         writers.step = timed("output", writers.step)
         t0 = time.perf_counter()
@@ -149,12 +153,15 @@ def profile_case(sets: list[str], cycles: int) -> dict:
     prof["integration"] = wall - sum(prof.values())
     out = {k: round(1e3 * v / c, 4) for k, v in prof.items()}
     out["total"] = round(1e3 * wall / c, 4)
+    # the two pair passes per neighbour pair (ordered pairs inside the support, as pair_interactions)
+    pairs_per_cycle = float(len(model.particles)) * float(np.asarray(res.state.nneigh).mean())
+    out["pair_passes_ns_per_pair"] = round(1e9 * (prof["rates"] + prof["forces"]) / c / max(pairs_per_cycle, 1.0), 3)
     return out
 
 
 def bench(quick: bool = False, cases: list[str] | None = None) -> list[dict]:
     names = cases or (["taylor_bar_4k"] if quick else list(CASES))
-    cycles = {"taylor_bar_4k": 20 if quick else 400, "taylor_bar_32k": 200, "taylor_bar_256k": 50}
+    cycles = {"taylor_bar_4k": 20 if quick else 400, "taylor_bar_32k": 200, "taylor_bar_256k": 100}
     cold, warm = compile_and_startup()
     out = []
     for name in names:
@@ -162,8 +169,8 @@ def bench(quick: bool = False, cases: list[str] | None = None) -> list[dict]:
         r["rss_mb"] = resource.getrusage(resource.RUSAGE_SELF).ru_maxrss / 1024.0
         r["compile_s"] = cold
         r["startup_s"] = warm
-        if name == "taylor_bar_4k":  # where the time goes (a separate run, with outputs)
-            r["profile_ms_per_cycle"] = profile_case(CASES[name], cycles[name])
+        # where the time goes (a separate run of the same cycles, with its outputs)
+        r["profile_ms_per_cycle"] = profile_case(CASES[name], cycles[name])
         out.append(r)
     return out
 
