@@ -24,7 +24,7 @@ discussion: |
   q = 2/3 at h = 1.2 mm) and open to about 1.25 mm, the 2-dx mode of Swegle's analysis, and the
   interior stress is relieved (spurious fracture). The compression run deforms smoothly (r follows
   the strain, 1 - 5e2/s x t). With artificial stress (ASEPS 0.3, ASN 4) the tension run stays as
-  regular as the compression run to 30 us (r >= 0.99, spread 0.2 %) and keeps its energy balance
+  regular as the compression run to 30 us (1 % quantile of r 0.987, spread 0.26 %) and keeps its energy balance
   (0.997 against 0.964 without). At 1e3/s (2.8 GPa at 10 us) the artificial stress only delays the
   pairing, from about 10 us to about 20 us: once a pair has relieved its stress, R (built from the
   particle's own tensile stress) vanishes and nothing pushes the pair apart. ASEPS = 1 is unstable
