@@ -75,6 +75,27 @@ import numpy as np
 from numba import njit
 
 
+@njit(cache=True, inline="always")
+def _off_rectangle(d0, d1, d2, lvec, mvec, lenl, lenm):
+    """True when the point at offset d from the wall's tail lies outside a _FINITE wall's rectangle."""
+    sl = d0 * lvec[0] + d1 * lvec[1] + d2 * lvec[2]
+    sm = d0 * mvec[0] + d1 * mvec[1] + d2 * mvec[2]
+    return (lenl > 0.0 and (sl < 0.0 or sl > lenl)) or (lenm > 0.0 and (sm < 0.0 or sm > lenm))
+
+
+@njit(cache=True, inline="always")
+def _gap(x, v, thick, k, point, normal, finite, lvec, mvec, lenl, lenm):
+    """(on the wall's rectangle, gap (x_k − T)·n − t_k, normal velocity v_k·n) of point k."""
+    d0 = x[k, 0] - point[0]
+    d1 = x[k, 1] - point[1]
+    d2 = x[k, 2] - point[2]
+    if finite and _off_rectangle(d0, d1, d2, lvec, mvec, lenl, lenm):
+        return False, 0.0, 0.0
+    gap0 = d0 * normal[0] + d1 * normal[1] + d2 * normal[2] - thick[k]
+    vn = v[k, 0] * normal[0] + v[k, 1] * normal[1] + v[k, 2] * normal[2]
+    return True, gap0, vn
+
+
 @njit(cache=True)
 def apply_wall(x, v, vold, m, thick, active, idx, point, normal, fric, finite, lvec, mvec, lenl, lenm, dt, out):
     """Constrain points ``idx``; out = [fx, fy, fz, energy, contacts] of this step."""
@@ -87,16 +108,9 @@ def apply_wall(x, v, vold, m, thick, active, idx, point, normal, fric, finite, l
         k = idx[t]
         if not active[k]:
             continue
-        d0 = x[k, 0] - point[0]
-        d1 = x[k, 1] - point[1]
-        d2 = x[k, 2] - point[2]
-        if finite:
-            sl = d0 * lvec[0] + d1 * lvec[1] + d2 * lvec[2]
-            sm = d0 * mvec[0] + d1 * mvec[1] + d2 * mvec[2]
-            if (lenl > 0.0 and (sl < 0.0 or sl > lenl)) or (lenm > 0.0 and (sm < 0.0 or sm > lenm)):
-                continue
-        gap0 = d0 * normal[0] + d1 * normal[1] + d2 * normal[2] - thick[k]
-        vn = v[k, 0] * normal[0] + v[k, 1] * normal[1] + v[k, 2] * normal[2]
+        on, gap0, vn = _gap(x, v, thick, k, point, normal, finite, lvec, mvec, lenl, lenm)
+        if not on:
+            continue
         if gap0 + dt * vn >= 0.0:
             continue
         vnew = -gap0 / dt
@@ -147,16 +161,9 @@ def wall_breakpoints(x, v, m, thick, active, idx, point, normal, finite, lvec, m
         k = idx[t]
         if not active[k]:
             continue
-        d0 = x[k, 0] - point[0]
-        d1 = x[k, 1] - point[1]
-        d2 = x[k, 2] - point[2]
-        if finite:
-            sl = d0 * lvec[0] + d1 * lvec[1] + d2 * lvec[2]
-            sm = d0 * mvec[0] + d1 * mvec[1] + d2 * mvec[2]
-            if (lenl > 0.0 and (sl < 0.0 or sl > lenl)) or (lenm > 0.0 and (sm < 0.0 or sm > lenm)):
-                continue
-        gap0 = d0 * normal[0] + d1 * normal[1] + d2 * normal[2] - thick[k]
-        vn = v[k, 0] * normal[0] + v[k, 1] * normal[1] + v[k, 2] * normal[2]
+        on, gap0, vn = _gap(x, v, thick, k, point, normal, finite, lvec, mvec, lenl, lenm)
+        if not on:
+            continue
         bk = gap0 / dt + vn
         if bk < u_old:
             b[nb] = bk
@@ -194,16 +201,9 @@ def apply_moving_wall(x, v, vold, m, thick, active, idx, point, normal, fric, fi
         k = idx[t]
         if not active[k]:
             continue
-        d0 = x[k, 0] - point[0]
-        d1 = x[k, 1] - point[1]
-        d2 = x[k, 2] - point[2]
-        if finite:
-            sl = d0 * lvec[0] + d1 * lvec[1] + d2 * lvec[2]
-            sm = d0 * mvec[0] + d1 * mvec[1] + d2 * mvec[2]
-            if (lenl > 0.0 and (sl < 0.0 or sl > lenl)) or (lenm > 0.0 and (sm < 0.0 or sm > lenm)):
-                continue
-        gap0 = d0 * normal[0] + d1 * normal[1] + d2 * normal[2] - thick[k]
-        vn = v[k, 0] * normal[0] + v[k, 1] * normal[1] + v[k, 2] * normal[2]
+        on, gap0, vn = _gap(x, v, thick, k, point, normal, finite, lvec, mvec, lenl, lenm)
+        if not on:
+            continue
         if not (gap0 / dt + vn < u_new):  # the same test as in wall_breakpoints
             continue
         vnew = u_new - gap0 / dt

@@ -97,6 +97,34 @@ def _gpair(P, i, j, r, symmetric):
     return P[i, CGF] * _dth(ki, r * P[i, CHI]) * ir, P[j, CGF] * _dth(kj, r * P[j, CHI]) * ir
 
 
+@njit(cache=True, inline="always")
+def _add_outer(L, r, e0, e1, e2, ex, ey, ez):
+    """L[r] += e ⊗ x (one side's velocity-gradient term)."""
+    L[r, 0, 0] += e0 * ex
+    L[r, 0, 1] += e0 * ey
+    L[r, 0, 2] += e0 * ez
+    L[r, 1, 0] += e1 * ex
+    L[r, 1, 1] += e1 * ey
+    L[r, 1, 2] += e1 * ez
+    L[r, 2, 0] += e2 * ex
+    L[r, 2, 1] += e2 * ey
+    L[r, 2, 2] += e2 * ez
+
+
+@njit(cache=True, inline="always")
+def _add_row(L, r, l00, l01, l02, l10, l11, l12, l20, l21, l22):
+    """L[r] += the row sums a pass kept in registers."""
+    L[r, 0, 0] += l00
+    L[r, 0, 1] += l01
+    L[r, 0, 2] += l02
+    L[r, 1, 0] += l10
+    L[r, 1, 1] += l11
+    L[r, 1, 2] += l12
+    L[r, 2, 0] += l20
+    L[r, 2, 1] += l21
+    L[r, 2, 2] += l22
+
+
 @njit(cache=True, parallel=True)
 def pack(n, x, v, m, rho, h, kid, s, p, c, inter, spacing, fluid, R, P):
     """Fill the packed table P (n rows) of one pass; R (n, 6) or an empty array."""
@@ -453,24 +481,8 @@ def velocity_gradient(n_real, P, order, sstart, off, nb, symmetric, fluid, renor
                         e0 = d0 * f
                         e1 = d1 * f
                         e2 = d2 * f
-                        L[j, 0, 0] += e0 * ex
-                        L[j, 0, 1] += e0 * ey
-                        L[j, 0, 2] += e0 * ez
-                        L[j, 1, 0] += e1 * ex
-                        L[j, 1, 1] += e1 * ey
-                        L[j, 1, 2] += e1 * ez
-                        L[j, 2, 0] += e2 * ex
-                        L[j, 2, 1] += e2 * ey
-                        L[j, 2, 2] += e2 * ez
-                L[i, 0, 0] += l00
-                L[i, 0, 1] += l01
-                L[i, 0, 2] += l02
-                L[i, 1, 0] += l10
-                L[i, 1, 1] += l11
-                L[i, 1, 2] += l12
-                L[i, 2, 0] += l20
-                L[i, 2, 1] += l21
-                L[i, 2, 2] += l22
+                        _add_outer(L, j, e0, e1, e2, ex, ey, ez)
+                _add_row(L, i, l00, l01, l02, l10, l11, l12, l20, l21, l22)
 
 
 @njit(cache=True, parallel=True)
@@ -799,21 +811,5 @@ def velocity_gradient_cubic(n_real, P, order, sstart, off, nb, symmetric, fluid,
                         e0 = d0 * f
                         e1 = d1 * f
                         e2 = d2 * f
-                        L[j, 0, 0] += e0 * ex
-                        L[j, 0, 1] += e0 * ey
-                        L[j, 0, 2] += e0 * ez
-                        L[j, 1, 0] += e1 * ex
-                        L[j, 1, 1] += e1 * ey
-                        L[j, 1, 2] += e1 * ez
-                        L[j, 2, 0] += e2 * ex
-                        L[j, 2, 1] += e2 * ey
-                        L[j, 2, 2] += e2 * ez
-                L[i, 0, 0] += l00
-                L[i, 0, 1] += l01
-                L[i, 0, 2] += l02
-                L[i, 1, 0] += l10
-                L[i, 1, 1] += l11
-                L[i, 1, 2] += l12
-                L[i, 2, 0] += l20
-                L[i, 2, 1] += l21
-                L[i, 2, 2] += l22
+                        _add_outer(L, j, e0, e1, e2, ex, ey, ez)
+                _add_row(L, i, l00, l01, l02, l10, l11, l12, l20, l21, l22)
