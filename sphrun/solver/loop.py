@@ -144,7 +144,7 @@ class SPHRun:
         self.width = max(int(c.nmneigh), 8)
         self.lists = None  # sph.neighbours.HalfLists (each pair once, slab colouring)
         self.spacing = P.spacing.copy()
-        self._R = np.zeros((n, 6)) if c.as_eps > 0 else np.zeros((0, 6))  # artificial stress
+        self._R = np.zeros((n, 6)) if c.as_eps > 0 else np.zeros((0, 6))  # artificial stress R (+ ghosts)
         self._M = np.zeros((n, 6)) if forms.spec(c.form).renormalise else np.zeros((0, 6))
         self._nc = np.zeros(n, dtype=np.int64)
         self.xsph_dv = np.zeros((n, 3)) if c.xsph > 0 else np.zeros((0, 3))
@@ -211,11 +211,13 @@ class SPHRun:
         x, v, m, rho, h, kid, s, p, c, it, _ = self.ext(inter)
         g = len(self.ghost_src)
         sp = self.spacing if not g else np.concatenate([self.spacing, self.spacing[self.ghost_src]])
+        on = self.model.control.as_eps > 0
         R = self._R
-        if stress and len(R):
-            R = np.empty((len(x), 6))
+        if stress and on:
+            if len(R) != len(x):  # real + ghost rows
+                R = self._R = np.empty((len(x), 6))
             pairs.artificial_stress(len(x), s, p, rho, self.model.control.as_eps, R)
-        ncol = pairs.NCOL_AS if stress and len(self._R) else pairs.NCOL
+        ncol = pairs.NCOL_AS if stress and on else pairs.NCOL
         P = self._tables.get(ncol)
         if P is None or P.shape[0] != len(x):  # kept between passes (no fresh pages every pass)
             P = self._tables[ncol] = np.empty((len(x), ncol))
@@ -252,7 +254,7 @@ class SPHRun:
         # B of the rate pass at these positions is reused (h and rho moved by one step's O(dt) change)
         B = self.renorm_matrices(inter, P, reuse=True) if F.renormalise else _NO_B
         hl = self.lists
-        if self.all_cubic and not len(self._R):  # the vectorised pass (same equations)
+        if self.all_cubic and not ctl.as_eps > 0:  # the vectorised pass (same equations)
             pairs.forces_cubic(self.n, P, hl.order, hl.sstart, hl.off, hl.nb, ctl.av_alpha, ctl.av_beta,
                                F.symmetric_h, F.fluid, F.renormalise, B, max(hl.maxrow, 1), st.a, self.heat)
         else:
