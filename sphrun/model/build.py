@@ -821,6 +821,16 @@ def _walls(deck, b, node_set, particles, nodes) -> list[Wall]:
                    f"normal, initial velocity V0 {moving[1]:g} (positive towards the tracked body); its kinetic "
                    "energy is part of the glstat kinetic energy, rwforc reports its displacement and velocity")
         wid = e["ID"] if "ID" in e.options else k
+        if e["RWKSF"] != 1.0:
+            b.note(f"RIGIDWALL_PLANAR {wid}: RWKSF {e['RWKSF']:g} has no effect (a penalty stiffness scale; sphrun's "
+                   "wall is a kinematic constraint)")
+        if "FORCES" in e.options:
+            if e["SOFT"] > 0:  # LS-DYNA spreads the velocity change over SOFT cycles: other physics
+                b.unsupported(e, "SOFT", f"SOFT = {e['SOFT']} (zeroing the relative velocity over several cycles)")
+            shown = [f for f in ("SSID", "N1", "N2", "N3", "N4") if e[f]]
+            if shown:
+                b.note(f"RIGIDWALL_PLANAR_FORCES {wid}: {', '.join(shown)} (segment set / display nodes for "
+                       "LS-DYNA's force output) have no effect; rwforc reports the wall's total force")
         walls.append(Wall(wid, tuple(tail), tuple(n), e["FRIC"], e["BIRTH"], e["DEATH"], pi, ni, finite, moving,
                           "FORCES" in e.options, e.get("TITLE", "")))
         b.note(f"RIGIDWALL_PLANAR {wid}: normal ({n[0]:g}, {n[1]:g}, {n[2]:g}) through ({tail[0]:g}, {tail[1]:g}, "

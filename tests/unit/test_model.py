@@ -246,6 +246,18 @@ def test_features_not_implemented_are_refused_not_ignored():
         _build(base + "CONTROL_SPH: {IAVIS: 1}\n")
     m = build_model(read_yaml_string(BASE + base + "CONTROL_SPH: {IAVIS: 1}\n", name="m.yaml"), lenient=True)
     assert any("IAVIS" in n for n in m.interpretations)
+    # RIGIDWALL_PLANAR_FORCES SOFT > 0 changes LS-DYNA's contact (velocity zeroed over SOFT cycles)
+    with pytest.raises(ModelError, match="SOFT") as err:
+        _build(base + "RIGIDWALL_PLANAR_FORCES: {XH: 1.0, SOFT: 5}\n")
+    assert err.value.field == "SOFT"
+
+
+def test_wall_settings_without_effect_are_recorded():
+    base = "PART: {PID: 1, SECID: 1, MID: 1}\n"
+    m = _build(base + "RIGIDWALL_PLANAR_FORCES: {XH: 1.0, RWKSF: 2.0, N1: 3, SSID: 2}\n")
+    assert m.walls[0].forces
+    assert any("RWKSF 2 has no effect" in n for n in m.interpretations)
+    assert any("SSID, N1" in n and "no effect" in n for n in m.interpretations)
 
 
 def test_artificial_stress_and_xsph_are_read_and_recorded():
