@@ -534,6 +534,8 @@ class SPHRun:
                     message = f"non-finite position or velocity at t = {st.t:.6e}, cycle {st.cycle}, particles {list(ids)}"
                     break
                 if writers is not None:
+                    if self.n and st.t >= writers.next_time:  # fields and sphout report the current counts
+                        self.count_neighbours()
                     writers.step(st)
                 if ctl.endeng > 0 and abs(st.energy_ratio - 1.0) * 100.0 > ctl.endeng:
                     reason = "energy"

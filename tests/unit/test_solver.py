@@ -183,3 +183,29 @@ def test_spc_fixes_a_particle_and_maxv_deactivates_or_caps():
     run = SPHRun(build_model(read_yaml_string(SMALL % repr(-limit))))  # MAXV < 0: speed capped
     st = run.run().state
     assert st.active.all() and np.linalg.norm(run.vh, axis=1).max() <= limit * (1 + 1e-12)
+
+
+def test_field_states_report_the_neighbour_count_of_their_state(tmp_path):
+    """Every d3plot state's `neighbours` equals a brute-force count from that state's own positions and h
+    (interacting neighbours with r < 2h, cubic spline) — not the count of the first cycle."""
+    import meshio
+
+    from sphrun.post import metrics
+
+    out = tmp_path / "tb"
+    res = api.run(DECKS / "taylor_bar.yaml", out, ["CONTROL_TERMINATION.ENDTIM=3.0e-5",
+                                                  "DATABASE_BINARY_D3PLOT.DT=1.0e-5"], overwrite=True)
+    assert res.stop_reason == "endtim"
+    states = metrics.field_states(out)
+    assert len(states) >= 3
+    changed = False
+    first = None
+    for t, f in states:
+        mesh = meshio.read(f)
+        x, h, nn = mesh.points, mesh.point_data["h"], mesh.point_data["neighbours"]
+        d2 = ((x[:, None, :] - x[None, :, :]) ** 2).sum(axis=2)
+        ref = ((d2 < (2.0 * h[:, None]) ** 2).sum(axis=1) - 1)
+        assert np.array_equal(nn, ref), t
+        first = nn if first is None else first
+        changed |= not np.array_equal(nn, first)
+    assert changed  # the impact face compresses: counts do change over the run
