@@ -18,8 +18,7 @@ paper: true
 figure_time: 6.0e-5
 tolerances: {head_ux_max: 5, tail_ux_max: 5, head_vx_max: 10, tail_vx_max: 10}
 discussion: |
-  Reading (runs of this sphrun version, 2 cores; the FORM 1-6 SPH runs were made without field
-  output, so their final length and face diameter are not in the table). Against sphrun's own FEM,
+  Reading (runs of this sphrun version, 2 cores, every run with field output). Against sphrun's own FEM,
   FORM 0 reproduces the sign of all four of the paper's Table 1 errors (paper +0.2 / +2.8 / -0.6 /
   -6.4 %, sphrun +0.05 / +6.4 / -1.2 / -6.6 %). FORM 2 is within 0.7 % of FORM 0 on every entry, as
   in the paper. The renormalised forms (1, 3, 6) bring both velocities within 1 % of the FEM, but
@@ -30,5 +29,7 @@ discussion: |
   material constants are unknown (decks/materials/steel_1018.k documents sphrun's choice), and UX_max
   at 3 ms is dominated by the flight of the rebounded bar. The SPH impact face spreads more than the
   FEM face (14.4 against 12.1 mm): a few particles at the rim of the face are squeezed out along the
-  frictionless wall (visible in the deformed-shape figure), a known weakness of FORM 0 near a wall
-  with free surfaces.
+  frictionless wall (visible in the deformed-shape figure), a weakness of the uncorrected forms (0, 2,
+  5) near a wall with free surfaces. The renormalised forms (1, 3, 6) do not show it: face diameter
+  12.3 mm (+2.2 %) and final length 45.82 mm (+0.35 %) against the FEM's 12.07 and 45.66 mm, while
+  FORM 0, 2 and 5 end 1.3 % short with a face 19 % too wide.
