@@ -503,6 +503,9 @@ class SPHRun:
                 if self.fem is not None:
                     self.fem.drift(dt_half)
                 t_new = st.t + dt_half
+                if self.n and not np.isfinite(st.x).all():  # before the lists are built from these positions
+                    reason, message = "nonfinite", self._nonfinite_message(t_new, st.cycle + 1)
+                    break
                 if self.n:
                     inter = self.interacting(t_new)
                     self.neighbours(inter)
@@ -528,10 +531,7 @@ class SPHRun:
                                f"nodes {self.fem.bad_nodes()}")
                     break
                 if not (np.isfinite(st.x).all() and np.isfinite(self.vh).all()):
-                    bad = np.nonzero(~(np.isfinite(st.x).all(axis=1) & np.isfinite(self.vh).all(axis=1)))[0]
-                    ids = self.model.particles.ids[bad[:5]]
-                    reason = "nonfinite"
-                    message = f"non-finite position or velocity at t = {st.t:.6e}, cycle {st.cycle}, particles {list(ids)}"
+                    reason, message = "nonfinite", self._nonfinite_message(st.t, st.cycle)
                     break
                 if writers is not None:
                     if self.n and st.t >= writers.next_time:  # fields and sphout report the current counts
@@ -570,6 +570,12 @@ class SPHRun:
         self.xsph_dv[~inter] = 0.0
         if len(self.spc_idx):
             self.xsph_dv[self.spc_idx] = np.where(self.spc_mask, 0.0, self.xsph_dv[self.spc_idx])
+
+    def _nonfinite_message(self, t: float, cycle: int) -> str:
+        st = self.state
+        bad = np.nonzero(~(np.isfinite(st.x).all(axis=1) & np.isfinite(self.vh).all(axis=1)))[0]
+        ids = [int(i) for i in self.model.particles.ids[bad[:5]]]
+        return f"non-finite position or velocity at t = {t:.6e}, cycle {cycle}, particles {ids}"
 
     def count_neighbours(self) -> None:
         st = self.state

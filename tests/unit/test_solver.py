@@ -209,3 +209,19 @@ def test_field_states_report_the_neighbour_count_of_their_state(tmp_path):
         first = nn if first is None else first
         changed |= not np.array_equal(nn, first)
     assert changed  # the impact face compresses: counts do change over the run
+
+
+def test_non_finite_positions_stop_the_run_before_the_neighbour_search(tmp_path):
+    """A NaN position (here injected) ends the run with stop reason `nonfinite` naming the particle,
+    and the outputs written so far stay; the lists are never built from it."""
+    model = api.build(DECKS / "taylor_bar.yaml", ["CONTROL_TERMINATION.ENDCYC=50"])[1]
+    run = SPHRun(model)
+
+    def poison(st):
+        if st.cycle == 10:
+            st.x[7, 1] = np.nan
+            run.cache.x_build = None  # force a list build on the next cycle
+
+    res = run.run(observer=poison)
+    assert res.stop_reason == "nonfinite" and res.cycles == 10
+    assert f"particles [{int(model.particles.ids[7])}]" in res.message and "cycle 11" in res.message
