@@ -503,7 +503,7 @@ class SPHRun:
                 if self.fem is not None:
                     self.fem.drift(dt_half)
                 t_new = st.t + dt_half
-                if self.n and not np.isfinite(st.x).all():  # before the lists are built from these positions
+                if self.n and not (np.isfinite(st.x).all() and np.isfinite(st.h).all()):  # before the lists are built
                     reason, message = "nonfinite", self._nonfinite_message(t_new, st.cycle + 1)
                     break
                 if self.n:
@@ -573,9 +573,10 @@ class SPHRun:
 
     def _nonfinite_message(self, t: float, cycle: int) -> str:
         st = self.state
-        bad = np.nonzero(~(np.isfinite(st.x).all(axis=1) & np.isfinite(self.vh).all(axis=1)))[0]
+        bad = np.nonzero(~(np.isfinite(st.x).all(axis=1) & np.isfinite(self.vh).all(axis=1)
+                           & np.isfinite(st.h)))[0]
         ids = [int(i) for i in self.model.particles.ids[bad[:5]]]
-        return f"non-finite position or velocity at t = {t:.6e}, cycle {cycle}, particles {ids}"
+        return f"non-finite position, velocity or smoothing length at t = {t:.6e}, cycle {cycle}, particles {ids}"
 
     def count_neighbours(self) -> None:
         st = self.state

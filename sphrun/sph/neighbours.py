@@ -184,7 +184,9 @@ def half_lists(x: np.ndarray, reach: np.ndarray, part: np.ndarray, use: np.ndarr
         ext = xr.max(axis=0) - xr.min(axis=0)
         axis = int(np.argmax(ext))
         lo = float(xr[:, axis].min())
-        slab = np.maximum(((x[:n_real, axis] - lo) / cell).astype(np.int64), 0)
+        # clamped (monotone, so a listed pair still joins the same or the next slab): a particle flung far
+        # away cannot make the slab count explode
+        slab = np.clip((x[:n_real, axis] - lo) / cell, 0.0, float(n_real)).astype(np.int64)
     else:
         axis, slab = 0, np.zeros(n_real, dtype=np.int64)
     order = np.argsort(slab, kind="stable").astype(np.int64)
