@@ -73,6 +73,14 @@ class Writers:
         """The earliest time at which some output is due next (inf when none)."""
         return self._next
 
+    def needs_neighbour_counts(self, t: float) -> bool:
+        """True when an output that reports neighbour counts (d3plot fields, sphout) is due at t."""
+        if t < self._next:
+            return False
+        if self.fields is not None and self.field_cadence.due(t):
+            return True
+        return any(h.name == "sphout" and h.cadence.due(t) for h in self.histories)
+
     def files(self) -> list[str]:
         """Every file written so far, relative to the output directory."""
         paths = [p for h in self.histories for p in h.files()]

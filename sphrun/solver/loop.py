@@ -534,7 +534,7 @@ class SPHRun:
                     reason, message = "nonfinite", self._nonfinite_message(st.t, st.cycle)
                     break
                 if writers is not None:
-                    if self.n and st.t >= writers.next_time:  # fields and sphout report the current counts
+                    if self.n and writers.needs_neighbour_counts(st.t):  # fields, sphout: current counts
                         self.count_neighbours()
                     writers.step(st)
                 if ctl.endeng > 0 and abs(st.energy_ratio - 1.0) * 100.0 > ctl.endeng:
