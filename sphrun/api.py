@@ -135,7 +135,7 @@ def run(path: str | os.PathLike, outdir: str | os.PathLike | None = None, sets: 
 
     from .deck.kfile import dumps_k
     from .output import Writers
-    from .solver.loop import run_model
+    from .solver.integrator import run_model
 
     sets = list(sets or [])
     if endtim is not None:

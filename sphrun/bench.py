@@ -37,9 +37,9 @@ _FIRST_CYCLE = """
 import time, sys
 t0 = time.perf_counter()
 from sphrun import api
-from sphrun.solver.loop import SPHRun
+from sphrun.solver.integrator import Integrator
 model = api.build(sys.argv[1], ["CONTROL_TERMINATION.ENDCYC=1"])[1]
-SPHRun(model).run()
+Integrator(model).run()
 print(time.perf_counter() - t0)
 """
 
@@ -64,17 +64,20 @@ def state_bytes(run) -> int:
     entries), the skin cache and the packed tables of the pair passes."""
     import numpy as np
 
+    body = run.sph
+    passes = body.passes
+    n = body.n
     total = 0
     seen = set()
-    for obj in (run, run.state, run.lists, run.cache):
+    for obj in (body, passes, run.state, passes.lists, passes.cache):
         if obj is None:
             continue
         for v in vars(obj).values():
             if isinstance(v, np.ndarray) and id(v) not in seen and v.ndim >= 1 and (
-                    len(v) in (run.n, run.n + 1) or obj is run.lists):
+                    len(v) in (n, n + 1) or obj is passes.lists):
                 seen.add(id(v))
                 total += v.nbytes
-    return total + sum(t.nbytes for t in run._tables.values())
+    return total + sum(t.nbytes for t in passes._tables.values())
 
 
 def run_case(name: str, sets: list[str], cycles: int) -> dict:
@@ -82,10 +85,10 @@ def run_case(name: str, sets: list[str], cycles: int) -> dict:
     import numpy as np
 
     from . import api
-    from .solver.loop import SPHRun
+    from .solver.integrator import Integrator
 
     model = api.build(DECK, sets + [f"CONTROL_TERMINATION.ENDCYC={cycles}"])[1]
-    run = SPHRun(model)
+    run = Integrator(model)
     t0 = time.perf_counter()
     res = run.run()
     wall = time.perf_counter() - t0
@@ -99,58 +102,30 @@ def run_case(name: str, sets: list[str], cycles: int) -> dict:
 
 def profile_case(sets: list[str], cycles: int) -> dict:
     """Milliseconds per cycle of each stage of the paper case, with its outputs written (histories
-    and d3plot fields to a temporary directory): search (neighbour lists), rates (velocity-gradient
+    and d3plot fields to a temporary directory), from the integrator's stage timer
+    (:class:`sphrun.solver.body.StageTimer`): search (neighbour lists), rates (velocity-gradient
     pass), material, state (density, energy, h), forces (force pass incl. artificial stress and
     viscosity), constraints (SPC, walls), output (writers), integration (the rest: kick, drift, time
-    step, sums)."""
-    import contextlib
-
+    step, sums, start-up)."""
     import numpy as np
 
-    from . import api, materials
+    from . import api
     from .output import Writers
-    from .solver import loop
+    from .solver.body import StageTimer
+    from .solver.integrator import Integrator
 
     model = api.build(DECK, sets + [f"CONTROL_TERMINATION.ENDCYC={cycles}"])[1]
-    acc: dict[str, float] = {}
-
-    def timed(key, fn):
-        def wrapper(*a, **k):
-            t = time.perf_counter()
-            try:
-                return fn(*a, **k)
-            finally:
-                acc[key] = acc.get(key, 0.0) + time.perf_counter() - t
-        return wrapper
-
-    run = loop.SPHRun(model)
-    for key, name in (("search", "neighbours"), ("rate_pass", "rate_pass"), ("forces", "force_pass"),
-                      ("constraints", "constraints")):
-        setattr(run, name, timed(key, getattr(run, name)))
-    with tempfile.TemporaryDirectory() as out, contextlib.ExitStack() as stack:
-        orig_update = materials.update
-        materials.update = timed("material", orig_update)
-        stack.callback(setattr, materials, "update", orig_update)
-        for name in ("velocity_gradient", "velocity_gradient_cubic"):  # the general and the SIMD pass
-            orig = getattr(loop.pairs, name)
-            setattr(loop.pairs, name, timed("rates", orig))
-            stack.callback(setattr, loop.pairs, name, orig)
+    timer = StageTimer()
+    run = Integrator(model, timer=timer)
+    with tempfile.TemporaryDirectory() as out:
         writers = Writers(model, api.prepare_outdir(Path(out) / "run", True), {"deck": str(DECK)}, fields=True)
-        writers.step = timed("output", writers.step)
+        timer.reset()
         t0 = time.perf_counter()
         res = run.run(writers)
         wall = time.perf_counter() - t0
     c = max(res.cycles, 1)
-    prof = {
-        "search": acc.get("search", 0.0),
-        "rates": acc.get("rates", 0.0),
-        "material": acc.get("material", 0.0),
-        "state": acc.get("rate_pass", 0.0) - acc.get("rates", 0.0) - acc.get("material", 0.0),
-        "forces": acc.get("forces", 0.0),
-        "constraints": acc.get("constraints", 0.0),
-        "output": acc.get("output", 0.0),
-    }
-    prof["integration"] = wall - sum(prof.values())
+    keys = ("search", "rates", "material", "state", "forces", "constraints", "output", "integration")
+    prof = {k: timer.seconds.get(k, 0.0) for k in keys}
     out = {k: round(1e3 * v / c, 4) for k, v in prof.items()}
     out["total"] = round(1e3 * wall / c, 4)
     # the two pair passes per neighbour pair (ordered pairs inside the support, as pair_interactions)

@@ -141,7 +141,7 @@ def run_cmd(deck, outdir, sets, params, endtim, threads, no_fields, overwrite, r
     """Run a deck to its termination time; writes LS-DYNA-style histories, fields and run.json."""
     from . import api
     from .errors import DeckError, Where
-    from .solver.loop import STOP_EXIT
+    from .solver.integrator import STOP_EXIT
 
     if restart:
         raise DeckError("--restart is not implemented yet", Where("--restart"),

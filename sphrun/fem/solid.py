@@ -1,16 +1,18 @@
 r"""The solid (hexahedral) parts of a run: arrays and the stages the leapfrog calls.
 
-:class:`SolidParts` is owned by :class:`sphrun.solver.loop.SPHRun`; the loop runs the SPH particles
-and the FEM nodes/elements in the same cycle with one time step (the minimum of the SPH and the
-element steps, sph-theory §13.1), the same walls, writers, termination and stop reasons. One cycle,
-for the solid parts (state at n: x^n, v^(n−½), σ^n, a^n):
+:class:`FEMBody` is one body of :class:`sphrun.solver.integrator.Integrator` (the body protocol of
+:mod:`sphrun.solver.body`), a peer of :class:`sphrun.sph.body.SPHBody`: the integrator runs the SPH
+particles and the FEM nodes/elements in the same cycle with one time step (the minimum of the
+bodies' steps, sph-theory §13.1), the same constraints (:mod:`sphrun.contact.constraints`: SPC,
+rigid walls), writers, termination and stop reasons. One cycle, for the solid parts (state at n:
+x^n, v^(n−½), σ^n, a^n):
 
 1. ``stable_dt``: TSSFAC · min_e Δt_e (:mod:`sphrun.fem.hex8`, from the state at n);
 2. ``kick``: v^(n+½) = v^(n−½) + Δt^n a^n (start-up v^(½) = v^0 + ½Δt a^0);
-3. constraints on v^(n+½): ``spc`` (fixed dofs of ``*BOUNDARY_SPC``), then ``wall`` for every rigid
-   wall (:func:`sphrun.contact.rigidwall.apply_wall` with contact thickness 0: nodes are points, the
-   impact-face nodes of the bar lie on the wall plane at t = 0; a moving wall solves its velocity
-   with the SPH particles and the nodes it tracks together, ``wall_points``);
+3. constraints on v^(n+½), applied from outside: the fixed dofs of ``*BOUNDARY_SPC`` (``spc_dofs``),
+   then every rigid wall on ``wall_points`` (:func:`sphrun.contact.rigidwall.apply_wall` with contact
+   thickness 0: nodes are points, the impact-face nodes of the bar lie on the wall plane at t = 0; a
+   moving wall solves its velocity with the SPH particles and the nodes it tracks together);
 4. ``drift``: x^(n+1) = x^n + Δt v^(n+½);
 5. ``rate_pass``: L at x^(n+½) = x^(n+1) − ½Δt v^(n+½), bulk viscosity q^(n+½), σ^(n+1) by the shared
    material update per solid part (:func:`sphrun.materials.update`, Jaumann rate + return mapping;
@@ -23,8 +25,8 @@ for the solid parts (state at n: x^n, v^(n−½), σ^n, a^n):
 
    elements whose material failed (MAT_003 FS) are eroded;
 6. ``force_pass``: corner forces at x^(n+1) from σ^(n+1) − q I and the hourglass control with
-   v^(n+½); nodal accelerations a^(n+1) by the gather assembly; element time steps for the next
-   cycle; hourglass energy;
+   v^(n+½); nodal accelerations a^(n+1) by the gather assembly (the SPC constraint then zeroes the
+   fixed dofs); element time steps for the next cycle; hourglass energy;
 7. ``output_velocity``: v^(n+1) = v^(n+½) + ½Δt a^(n+1) (State.nv, for kinetic energy and nodout),
    without the acceleration of a node resting on a rigid wall into the wall (the wall cancels it).
 
@@ -44,8 +46,10 @@ import math
 import numpy as np
 
 from .. import materials
-from ..contact.rigidwall import apply_wall, wall_point
+from ..contact.rigidwall import wall_point
 from ..errors import SolverError
+from ..solver.body import NullTimer
+from ..solver.state import StepLimit
 from . import hex8
 
 IHQ_NAMES = {1: "standard viscous (base vectors h)", 2: "Flanagan-Belytschko viscous",
@@ -53,12 +57,40 @@ IHQ_NAMES = {1: "standard viscous (base vectors h)", 2: "Flanagan-Belytschko vis
              5: "Flanagan-Belytschko stiffness, exact volume"}
 
 
-class SolidParts:
-    """Nodes and hexahedra of every solid part of a Model, in the Model's order."""
+def _part_note(part, ihq: int) -> str:
+    """The run-log words of one solid part's element, hourglass and bulk viscosity choices."""
+    form = "stiffness k = QM (K + 4G/3) V^(1/3)/4" if ihq >= 4 else "viscous a_h = QM rho c V^(2/3)/4"
+    return (f"solid part {part.pid}: ELFORM 1 one-point hexahedron "
+            f"({'exact-volume uniform gradient' if ihq in (3, 5) else 'centroid gradient, V = 8 det J(0)'}), "
+            f"hourglass IHQ {ihq} ({IHQ_NAMES[ihq]}, {form}), QM {part.hourglass[1]:g}; bulk viscosity "
+            f"q = rho l (Q1 l tr(D)^2 - Q2 c tr(D)) for tr(D) < 0, l = V^(1/3), Q1 {part.bulk_viscosity[0]:g}, "
+            f"Q2 {part.bulk_viscosity[1]:g}; element step l_e/(Q + sqrt(Q^2 + c^2)), l_e = V/max face area")
+
+
+def _init_state(st, nodes, rho0, M: int, E: int) -> None:
+    """The solid parts' arrays of the State the writers read, at t = 0."""
+    st.nx = np.array(nodes.x, dtype=np.float64)
+    st.nx0 = np.array(nodes.x, dtype=np.float64)
+    st.nv = np.array(nodes.v, dtype=np.float64)
+    st.na = np.zeros((M, 3))
+    st.hs = np.zeros((E, 3, 3))
+    st.hp = np.zeros(E)
+    st.hepsp = np.zeros(E)
+    st.hrho = rho0.copy()
+    st.hactive = np.ones(E, dtype=bool)
+
+
+class FEMBody:
+    """Nodes and hexahedra of every solid part of a Model, in the Model's order (the body protocol)."""
+
+    kind = "solid"
+    neighbour_builds = 0
 
     def __init__(self, model, state):
         nodes, hexes = model.nodes, model.hexes
         self.model = model
+        self.timer = NullTimer()
+        self.tssfac = model.control.tssfac
         self.M = M = len(nodes)
         self.E = E = len(hexes)
         self.hexn = np.ascontiguousarray(hexes.nodes, dtype=np.int64)
@@ -89,13 +121,7 @@ class SolidParts:
             rho0[sl] = mat.rho
             self.part_of[sl] = part.pid
             self.props.append((part, props))
-            form = "stiffness k = QM (K + 4G/3) V^(1/3)/4" if ihq >= 4 else "viscous a_h = QM rho c V^(2/3)/4"
-            self.notes.append(
-                f"solid part {part.pid}: ELFORM 1 one-point hexahedron "
-                f"({'exact-volume uniform gradient' if ihq in (3, 5) else 'centroid gradient, V = 8 det J(0)'}), "
-                f"hourglass IHQ {ihq} ({IHQ_NAMES[ihq]}, {form}), QM {part.hourglass[1]:g}; bulk viscosity "
-                f"q = rho l (Q1 l tr(D)^2 - Q2 c tr(D)) for tr(D) < 0, l = V^(1/3), Q1 {part.bulk_viscosity[0]:g}, "
-                f"Q2 {part.bulk_viscosity[1]:g}; element step l_e/(Q + sqrt(Q^2 + c^2)), l_e = V/max face area")
+            self.notes.append(_part_note(part, ihq))
         self.exact = (self.ihq == 3) | (self.ihq == 5)
         self.notes.append("solid parts: hourglass energy is always computed and kept in the energy balance "
                           "(CONTROL_ENERGY HGEN has no effect); nodes touch rigid walls as points (contact "
@@ -157,23 +183,28 @@ class SolidParts:
         self.node_active = np.ones(M, dtype=bool)
         self.spc_idx = model.spc.nodes
         self.spc_mask = model.spc.node_dofs
-        # state seen by the writers
+        _init_state(state, nodes, rho0, M, E)
         st = state
-        st.nx = np.array(nodes.x, dtype=np.float64)
-        st.nx0 = np.array(nodes.x, dtype=np.float64)
-        st.nv = np.array(nodes.v, dtype=np.float64)
-        st.na = np.zeros((M, 3))
-        st.hs = np.zeros((E, 3, 3))
-        st.hp = np.zeros(E)
-        st.hepsp = np.zeros(E)
-        st.hrho = rho0.copy()
-        st.hactive = np.ones(E, dtype=bool)
         self.state = st
         self.vh = np.array(nodes.v, dtype=np.float64)  # v^(n-1/2)
         self.vold = self.vh
 
-    # -- stages --------------------------------------------------------------------------------------
-    def force_pass(self, dt: float) -> None:
+    # -- the body protocol (sphrun.solver.body) --------------------------------------------------------
+    @property
+    def points(self) -> int:
+        return self.E
+
+    @property
+    def acceleration(self) -> np.ndarray:
+        return self.state.na
+
+    def start(self) -> None:
+        self.force_pass(0.0, 0.0)
+
+    def spc_dofs(self) -> tuple[np.ndarray, np.ndarray]:
+        return self.spc_idx, self.spc_mask
+
+    def force_pass(self, t: float, dt: float) -> None:
         """Forces at x^(n+1) with σ^(n+1), q^(n+½) and hourglass rates from v^(n+½); a^(n+1)."""
         st = self.state
         if self.E:
@@ -182,10 +213,9 @@ class SolidParts:
                                 self.X, self.B, self.G, self.fe, st.hrho, self.dte, self.hg_inc)
             self.hge += self.hg_inc
         hex8.assemble(self.ptr, self.elem, self.corner, self.fe, self.mass, st.na)
-        if len(self.spc_idx):  # a fixed dof does not accelerate (its reaction cancels the force)
-            st.na[self.spc_idx] = np.where(self.spc_mask, 0.0, st.na[self.spc_idx])
+        self.timer.mark("forces")
 
-    def rate_pass(self, dt: float) -> None:
+    def rate_pass(self, t: float, dt: float) -> None:
         """Strain rates at x^(n+½), bulk viscosity, material update and internal energy."""
         st = self.state
         if not self.E:
@@ -212,6 +242,7 @@ class SolidParts:
         newly = self.failed & act
         if newly.any():
             self.deactivate(newly)
+        self.timer.mark("rates")
 
     def deactivate(self, mask: np.ndarray) -> None:
         st = self.state
@@ -228,19 +259,20 @@ class SolidParts:
         self.qv_old[mask] = 0.0
         self.dte[mask] = np.inf
 
-    def stable_dt(self, tssfac: float) -> tuple[float, str]:
+    def stable_dt(self, t: float) -> tuple[float, StepLimit]:
         act = self.state.hactive
+        tssfac = self.tssfac
         if not self.E or not act.any():
-            return math.inf, "none"
+            return math.inf, StepLimit()
         d = np.where(act, self.dte, np.inf)
         k = int(np.argmin(d))
         if not d[k] > 0.0:  # V <= 0 at x^(n+1): LS-DYNA's "negative volume" error termination
             raise SolverError(f"solid element {int(self.model.hexes.ids[k])} of part {int(self.part_of[k])} "
                               f"inverted (non-positive volume) at t = {self.state.t:.6e}")
-        return tssfac * float(d[k]), f"solid element {int(self.model.hexes.ids[k])} of part {int(self.part_of[k])}"
+        return tssfac * float(d[k]), StepLimit("solid", int(self.model.hexes.ids[k]), int(self.part_of[k]))
 
-    def erode_small_dt(self, dt_limit: float, tssfac: float) -> None:
-        small = (tssfac * self.dte < dt_limit) & self.state.hactive
+    def erode_small_dt(self, dt_limit: float) -> None:
+        small = (self.tssfac * self.dte < dt_limit) & self.state.hactive
         if small.any():
             self.deactivate(small)
 
@@ -248,22 +280,14 @@ class SolidParts:
         self.vold = self.vh.copy() if keep_old else self.vh
         self.vh += k * self.state.na
 
-    def spc(self) -> None:
-        if len(self.spc_idx):
-            self.vh[self.spc_idx] = np.where(self.spc_mask, 0.0, self.vh[self.spc_idx])
-
-    def wall(self, w, normal, lvec, mvec, lenl, lenm, dt, out) -> None:
-        """One rigid wall on the tracked nodes ``w.nodes`` (out = [fx, fy, fz, energy, contacts])."""
-        apply_wall(self.state.nx, self.vh, self.vold, self.mass, self.thick, self.node_active, w.nodes,
-                   np.asarray(w.point, dtype=np.float64), normal, w.fric, w.finite is not None, lvec, mvec,
-                   lenl, lenm, dt, out)
-
-    def wall_points(self, w) -> tuple:
-        """The tracked nodes of ``w`` as a point set of :func:`sphrun.contact.rigidwall.moving_wall_step`
-        (contact thickness 0)."""
+    def wall_points(self, w, icont: int):
+        """The tracked nodes of ``w`` as a point set of :mod:`sphrun.contact.rigidwall` (contact thickness
+        0), or None when the wall tracks no node."""
+        if not len(w.nodes):
+            return None
         return (self.state.nx, self.vh, self.vold, self.mass, self.thick, self.node_active, w.nodes)
 
-    def drift(self, dt: float) -> None:
+    def drift(self, dt: float, t: float) -> None:
         self.state.nx += dt * self.vh
 
     def output_velocity(self, dt: float) -> None:
@@ -282,14 +306,36 @@ class SolidParts:
             if sel.any():
                 st.nv[k[sel]] -= 0.5 * dt * an[sel, None] * n
 
-    def finite(self) -> bool:
+    def nonfinite(self, t: float, cycle: int, after_drift: bool) -> str | None:
+        """A message naming the nodes with a non-finite position or velocity (checked at the end of a
+        cycle); None when all are finite."""
         st = self.state
-        return bool(np.isfinite(st.nx).all() and np.isfinite(self.vh).all())
-
-    def bad_nodes(self, k: int = 5) -> list[int]:
-        st = self.state
+        if after_drift or (np.isfinite(st.nx).all() and np.isfinite(self.vh).all()):
+            return None
         bad = np.nonzero(~(np.isfinite(st.nx).all(axis=1) & np.isfinite(self.vh).all(axis=1)))[0]
-        return [int(i) for i in self.model.nodes.ids[bad[:k]]]
+        ids = [int(i) for i in self.model.nodes.ids[bad[:5]]]
+        return f"non-finite nodal position or velocity at t = {t:.6e}, cycle {cycle}, nodes {ids}"
+
+    def before_output(self) -> None:
+        pass
+
+    _STATE = ("nx", "nx0", "nv", "na", "hs", "hp", "hepsp", "hrho", "hactive")
+    _OWN = ("vh", "modulus", "qv", "qv_old", "w_old", "dte", "ie", "hge", "hgd", "back", "eps", "yield_stress",
+            "failed", "e_spec", "temp", "damage", "node_active", "L")
+
+    def save(self) -> dict:
+        """Everything the next cycle reads (a restored run continues bitwise)."""
+        st = self.state
+        return {"state": {k: getattr(st, k).copy() for k in self._STATE},
+                "own": {k: getattr(self, k).copy() for k in self._OWN}}
+
+    def restore(self, saved: dict) -> None:
+        st = self.state
+        for k, v in saved["state"].items():
+            setattr(st, k, v.copy())
+        for k, v in saved["own"].items():
+            setattr(self, k, v.copy())
+        self.vold = self.vh
 
     def sums(self) -> tuple[float, float, float, np.ndarray, float]:
         """(kinetic, internal, hourglass energy, momentum, mass) of the solid parts; fills their PartSums."""

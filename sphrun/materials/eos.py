@@ -32,7 +32,7 @@ the relative volume V = ρ0/ρ, i.e. dE/dρ = p ρ0/ρ², hence
 
 Energy coupling in the material update (:func:`implicit_pressure`): the solver advances e after the
 material with the mid-point stress power de = Δt ½(w_n + w_(n+1))/ρ_(n+1), w = s:D − p tr D
-(sphrun.solver.loop). The material predicts the same end-of-step energy, with its own new deviator
+(sphrun.sph.body). The material predicts the same end-of-step energy, with its own new deviator
 s_(n+1) and the unknown p_(n+1)::
 
     E_(n+1) = Ê − c p_(n+1),   Ê = E0 + ρ0 e_n + (ρ0 Δt / 2ρ)(s_n:D + s_(n+1):D) − c p_n,

@@ -96,11 +96,13 @@ class Writers:
         """A line in run.log (e.g. a choice made by the loop)."""
         self.runlog.write(text)
 
-    def start(self, state) -> None:
+    def start(self, state, notes=()) -> None:
+        """Open the outputs at the initial state; ``notes``: what the solver noticed (run log
+        interpretations, after the model's)."""
         self._t0 = _time.perf_counter()
         self.manifest.started = now_iso()
         self._started = True
-        self._log_start()
+        self._log_start(notes)
         for h in self.histories:
             h.open()
             h.maybe_sample(state)
@@ -186,11 +188,11 @@ class Writers:
             times.append(self.field_cadence.next_time)
         self._next = min(times, default=math.inf)
 
-    def _log_start(self) -> None:
+    def _log_start(self, notes=()) -> None:
         rl, m = self.runlog, self.model
         rl.write([""] + start_lines(m, self.info))
         rl.section("resolved input", self.info.get("echo") or [])
-        rl.section("interpretations", m.interpretations)
+        rl.section("interpretations", list(m.interpretations) + [n for n in notes if n not in m.interpretations])
         rl.section("warnings", _log.messages())
         self._nwarn = len(_log.messages())
         outs = [f"{h.name} every {h.cadence.dt:g} (+ {h.name}.csv)" for h in self.histories]

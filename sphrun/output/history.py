@@ -24,9 +24,8 @@ Choices (the reference leaves them open, §13):
 
 * glstat's time-step banner uses the type names ``sph   `` (particles) and ``solid `` (hexahedra),
   6 characters, so element id and part id fall at columns 45-54 and 63-72 as third-party parsers
-  slice them. ``State.dt_controlled_by`` is parsed (``"sph 123 of part 1"``, ``"sph particle 123 of
-  part 1"``, ``"solid element 45 of part 2"`` ...); text that does not parse is written with the
-  type-name-only banner.
+  slice them. ``State.dt_controlled_by`` is a :class:`sphrun.solver.state.StepLimit` (data, never
+  parsed text); "none" is written as ``unknown``.
 * glstat writes the mandatory lines and, of the optional ones, the per-wall stonewall energy
   (``wall#`` = wall id; energy from ``State.walls``, or the global stonewall energy when the model
   has one wall and the state lists none), the hourglass energy, the eroded kinetic/internal
@@ -80,7 +79,6 @@ stops early leaves every flushed sample and no partial line. Nothing here is cal
 from __future__ import annotations
 
 import math
-import re
 import time as _time
 from pathlib import Path
 
@@ -125,28 +123,14 @@ def csv_text(s: str) -> str:
     return s
 
 
-_DT_RE = re.compile(r"^\s*(sph|solid)\D*?(\d+)(?:\s+of\s+part\s+(\d+))?\s*$", re.IGNORECASE)
-
-
-def parse_dt_controller(text: str) -> tuple[str, int, int | None] | None:
-    """``"sph 123 of part 1"`` -> ("sph   ", 123, 1); ``"solid element 45"`` -> ("solid ", 45, None);
-    anything else -> None."""
-    m = _DT_RE.match(text or "")
-    if not m:
-        return None
-    kind = _SPH_TYPE if m.group(1).lower() == "sph" else _SOLID_TYPE
-    return kind, int(m.group(2)), (int(m.group(3)) if m.group(3) else None)
-
-
-def dt_banner(cycle: int, controlled_by: str) -> str:
-    """glstat's time-step banner (§12.3, newer revision)."""
-    p = parse_dt_controller(controlled_by)
-    if p is None:
-        return "\n\n dt of cycle%8d is controlled by %s\n" % (cycle, (controlled_by or "").strip() or "unknown")
-    kind, eid, pid = p
-    if pid is None:
-        return "\n\n dt of cycle%8d is controlled by %s%10d\n" % (cycle, kind, eid)
-    return "\n\n dt of cycle%8d is controlled by %s%10d of part%10d\n" % (cycle, kind, eid, pid)
+def dt_banner(cycle: int, controlled_by) -> str:
+    """glstat's time-step banner (§12.3, newer revision) from the solver's
+    :class:`sphrun.solver.state.StepLimit` (kind "sph" / "solid" with element and part id, or "none")."""
+    kind = {"sph": _SPH_TYPE, "solid": _SOLID_TYPE}.get(getattr(controlled_by, "kind", None))
+    if kind is None:
+        return "\n\n dt of cycle%8d is controlled by %s\n" % (cycle, "unknown")
+    return "\n\n dt of cycle%8d is controlled by %s%10d of part%10d\n" % (cycle, kind, controlled_by.id,
+                                                                              controlled_by.part)
 
 
 def von_mises(s: np.ndarray) -> np.ndarray:

@@ -17,8 +17,8 @@ element steps (0 when wall_s is 0); ``wall_s`` runs from ``Writers.start`` to ``
 
 ``run.log`` is plain text opened in append mode and flushed at every write: a header (version,
 date, deck, command), the resolved-input echo lines from ``info["echo"]``, every interpretation
-of ``Model.interpretations``, the warnings collected so far (:mod:`sphrun.log`), notes the writers
-add while running, then the end-of-run summary. Appending (not truncating) keeps the log of a run
+of ``Model.interpretations`` and of the solver (``RunResult.notes``), the warnings collected so far
+(:mod:`sphrun.log`), notes the writers add while running, then the end-of-run summary. Appending (not truncating) keeps the log of a run
 that continues in place (restart); a fresh output directory starts an empty log.
 """
 

@@ -16,6 +16,24 @@ from dataclasses import dataclass, field
 import numpy as np
 
 
+@dataclass(frozen=True)
+class StepLimit:
+    """What controls the time step: ``kind`` "sph" (particle ``id``, its ``part``), "solid" (element
+    ``id`` of ``part``) or "none" (no interacting particle or active element). Data, so the writers
+    never parse text (glstat's banner, run.log); ``str()`` gives the words of the run log."""
+
+    kind: str = "none"
+    id: int = 0
+    part: int = 0
+
+    def __str__(self) -> str:
+        if self.kind == "sph":
+            return f"sph {self.id} of part {self.part}"
+        if self.kind == "solid":
+            return f"solid element {self.id} of part {self.part}"
+        return "none"
+
+
 @dataclass
 class WallState:
     """Per rigid wall, the force the structure exerts on the wall during the last step; for a moving
@@ -51,7 +69,7 @@ class State:
     t: float = 0.0
     cycle: int = 0
     dt: float = 0.0
-    dt_controlled_by: str = ""  # e.g. "sph 123 of part 1" (glstat banner)
+    dt_controlled_by: StepLimit = field(default_factory=StepLimit)  # what set dt (glstat banner)
     # --- SPH particles (N) ---
     x: np.ndarray = None  # (N, 3) positions at t
     x0: np.ndarray = None  # (N, 3) initial positions

@@ -8,7 +8,7 @@ import pytest
 
 from sphrun.deck.yamlfile import read_yaml_string
 from sphrun.model.build import build_model
-from sphrun.solver.loop import SPHRun
+from sphrun.solver.integrator import Integrator
 
 BLOCK = """
 CONTROL_TERMINATION: {ENDTIM: 1.0, ENDCYC: %(cyc)d}
@@ -25,7 +25,7 @@ SPHRUN_CONTROL_SPH: {ASEPS: %(aseps)g, ASN: 4, XSPH: %(xsph)g}
 def _run(cyc=150, form=0, omega=5.0e3, aseps=0.3, xsph=0.0):
     m = build_model(read_yaml_string(BLOCK % dict(cyc=cyc, form=form, omega=omega, aseps=aseps, xsph=xsph),
                                      name="block.yaml"))
-    r = SPHRun(m)
+    r = Integrator(m)
     res = r.run()
     assert res.stop_reason == "endcyc"
     return m, r

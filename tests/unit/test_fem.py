@@ -26,7 +26,7 @@ from sphrun.fem import hex8
 from sphrun.model.build import build_model
 from sphrun.model.generate import hex_corner_jacobians, hex_volumes
 from sphrun.post import metrics
-from sphrun.solver.loop import SPHRun
+from sphrun.solver.integrator import Integrator
 
 ROOT = Path(__file__).resolve().parents[2]
 DECKS = ROOT / "decks"
@@ -187,7 +187,7 @@ RHO, E_MOD, H = 7.85e-9, 2.0e5, 2.0
 def _cube_run(ihq, qm, cycles, v0=1.0e-4):  # small: geometric coupling is O(v0 dt / h)
     model = build_model(read_yaml_string(_ONE_CUBE % dict(ihq=ihq, qm=qm, pr=0.25)))
     model.nodes.v[:, 0] = v0 * hex8.HG[0]  # pure x-hourglass mode (eta zeta)
-    run = SPHRun(model)
+    run = Integrator(model)
     rec = []
 
     def obs(st):
@@ -316,7 +316,7 @@ INITIAL_VELOCITY_GENERATION:
 
 def test_momentum_conserved_without_walls_and_side_by_side_sph():
     model = build_model(read_yaml_string(_SPIN))
-    run = SPHRun(model)
+    run = Integrator(model)
     fem_m = run.fem.mass
     p_fem0 = (fem_m[:, None] * model.nodes.v).sum(axis=0)
     pm = model.particles.mass
@@ -333,7 +333,9 @@ def test_momentum_conserved_without_walls_and_side_by_side_sph():
     assert ps[1].mass == pytest.approx(fem_m.sum(), rel=1e-14)
     assert ps[1].momentum == pytest.approx((fem_m[:, None] * st.nv).sum(axis=0), rel=1e-12, abs=1e-12 * scale)
     assert abs(st.energy_ratio - 1) < 0.01
-    assert any("SPH-solid contact is not computed" in s for s in model.interpretations)
+    # the solver reports what it noticed in the result; it does not write into the Model
+    assert any("SPH-solid contact is not computed" in s for s in res.notes)
+    assert not any("SPH-solid contact is not computed" in s for s in model.interpretations)
 
 
 _SPC = """
@@ -354,7 +356,7 @@ BOUNDARY_SPC_SET:
 def test_spc_fixes_node_dofs():
     model = build_model(read_yaml_string(_SPC))
     assert len(model.spc.nodes) == 17  # the first section of the (2, 1) butterfly mesh
-    res = SPHRun(model).run()
+    res = Integrator(model).run()
     st = res.state
     idx = model.spc.nodes
     assert np.array_equal(st.nx[idx, :2], st.nx0[idx, :2]) and np.all(st.nv[idx, :2] == 0.0)
@@ -369,7 +371,7 @@ def test_spc_fixes_node_dofs():
 def test_taylor_bar_fem_short_hourglass_and_energy():
     model = api.build(DECKS / "taylor_bar_fem.yaml", ["CONTROL_TERMINATION.ENDTIM=1.0e-4"])[1]
     assert (len(model.nodes), len(model.hexes)) == (2993, 2560)
-    run = SPHRun(model)
+    run = Integrator(model)
     res = run.run()
     st = res.state
     assert res.stop_reason == "endtim"
@@ -379,14 +381,14 @@ def test_taylor_bar_fem_short_hourglass_and_energy():
     assert st.nx[:, 0].min() >= -1e-9  # no node behind the wall
     assert st.kinetic_energy < 0.05 * st.initial_energy  # the bar has been stopped (and rebounds elastically)
     assert st.nx[:, 0].max() < 50.0 - 1.0  # it got shorter
-    assert st.dt_controlled_by.startswith("solid element")
+    assert st.dt_controlled_by.kind == "solid"
 
 
 def test_threads_1_and_2_agree_fem():
     def go(nt, sets):
         numba.set_num_threads(nt)
         model = api.build(DECKS / "taylor_bar_fem.yaml", ["CONTROL_TERMINATION.ENDCYC=25"] + sets)[1]
-        return SPHRun(model).run().state
+        return Integrator(model).run().state
 
     old = numba.get_num_threads()
     try:
@@ -468,7 +470,7 @@ def test_taylor_bar_fem_mesh_convergence(tmp_path):
 def test_inverted_element_stops_with_error():
     model = build_model(read_yaml_string(_ONE_CUBE % dict(ihq=1, qm=0.1, pr=0.25)))
     model.nodes.v[4:, 2] = -4.0e6  # the top face crushes through the bottom one within a few steps
-    res = SPHRun(model).run()
+    res = Integrator(model).run()
     assert res.stop_reason == "error" and "inverted" in res.message
 
 
@@ -510,7 +512,7 @@ def test_johnson_cook_eos_hexahedra_match_the_equivalent_mat003(tmp_path):
     states = []
     for jc in (True, False):
         model = _copper(tmp_path, jc, 2.0e-5)
-        res = SPHRun(model).run()
+        res = Integrator(model).run()
         assert res.stop_reason == "endtim"
         states.append(res.state)
     a, b = states

@@ -245,7 +245,7 @@ def test_kernel_form_combination_forbidden_by_lsdyna_warns_and_runs():
     _, model, _ = api.build(DECKS / "taylor_bar.yaml", ["CONTROL_SPH.FORM=2", "SECTION_SPH.SPHKERN=1",
                                                          "CONTROL_TERMINATION.ENDCYC=2"])
     assert any("SPHKERN 1 (quintic spline) with FORM 2" in i for i in model.interpretations)
-    from sphrun.solver.loop import SPHRun
+    from sphrun.solver.integrator import Integrator
 
-    res = SPHRun(model).run()
+    res = Integrator(model).run()
     assert res.stop_reason == "endcyc" and np.isfinite(res.state.v).all()

@@ -3,7 +3,7 @@
 Every expected value is derived in this file from the constitutive equations (Johnson-Cook flow stress
 on a proportional path, an ODE for adiabatic heating, Miner's sum of the JC failure strain, the EOS
 closed forms of sph-theory §12, uniaxial-strain elasticity), never read from the code under test.
-The point driver mimics the solver's order (sphrun.solver.loop.SPHRun.rate_pass): density update
+The point driver mimics the solver's order (sphrun.sph.body.SPHBody.rate_pass): density update
 ρ ← ρ exp(−Δt tr L), material update, then e ← e + Δt ½(w_n + w_(n+1))/ρ with w = s:D − p tr D.
 """
 

@@ -19,8 +19,8 @@ import pytest
 
 from sphrun import __version__, api
 from sphrun.output import Writers
-from sphrun.output.history import NODOUT_COLUMNS, Cadence, dt_banner, parse_dt_controller
-from sphrun.solver.state import PartSums, State, WallState
+from sphrun.output.history import NODOUT_COLUMNS, Cadence, dt_banner
+from sphrun.solver.state import PartSums, State, StepLimit, WallState
 
 ROOT = Path(__file__).resolve().parents[2]
 DECKS = ROOT / "decks"
@@ -92,7 +92,7 @@ def make_state(model, t=0.0, cycle=0, seed=0, dt=3e-7) -> State:
     x0 = model.particles.x.copy()
     nx0 = model.nodes.x.copy()
     return State(
-        t=t, cycle=cycle, dt=dt, dt_controlled_by="sph particle 3 of part 1",
+        t=t, cycle=cycle, dt=dt, dt_controlled_by=StepLimit("sph", 3, 1),
         x=x0 + r(n, 3, scale=0.1), x0=x0, v=r(n, 3, scale=2e5), a=r(n, 3, scale=1e12),
         rho=7.87e-9 * (1 + r(n, scale=0.01)), h=1.2 + r(n, scale=0.1), s=s, p=r(n, scale=300.0),
         epsp=np.abs(r(n, scale=0.3)), eps=r(n, 3, 3, scale=0.05), e=np.abs(r(n)), yield_stress=np.full(n, 370.0),
@@ -218,7 +218,7 @@ GLSTAT_LABELS = [
 def test_glstat_labels_and_values(mixed, tmp_path):
     w = Writers(mixed, tmp_path, INFO)
     st = make_state(mixed, 2.5e-6, 17)
-    st.dt_controlled_by = "sph 123 of part 1"
+    st.dt_controlled_by = StepLimit("sph", 123, 1)
     w.start(st)
     w.close(st, "endtim")
     text = (tmp_path / "glstat").read_text()
@@ -261,13 +261,10 @@ def test_glstat_labels_and_values(mixed, tmp_path):
 
 
 def test_dt_banner_forms():
-    assert parse_dt_controller("sph 123 of part 1") == ("sph   ", 123, 1)
-    assert parse_dt_controller("solid element 45 of part 2") == ("solid ", 45, 2)
-    assert parse_dt_controller("sph particle 7") == ("sph   ", 7, None)
-    assert parse_dt_controller("") is None
-    assert dt_banner(5, "solid 45 of part 2") == "\n\n dt of cycle       5 is controlled by solid         45 of part         2\n"
-    assert dt_banner(5, "sph 9") == "\n\n dt of cycle       5 is controlled by sph            9\n"
-    assert dt_banner(5, "load curve") == "\n\n dt of cycle       5 is controlled by load curve\n"
+    # LS-DYNA's banner: type name in 6 characters, element id and part id in 10 columns each (§12.3)
+    assert dt_banner(5, StepLimit("solid", 45, 2)) == "\n\n dt of cycle       5 is controlled by solid         45 of part         2\n"
+    assert dt_banner(5, StepLimit("sph", 9, 1)) == "\n\n dt of cycle       5 is controlled by sph            9 of part         1\n"
+    assert dt_banner(5, StepLimit()) == "\n\n dt of cycle       5 is controlled by unknown\n"
 
 
 # ----------------------------------------------------------------------------------------------------

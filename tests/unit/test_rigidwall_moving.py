@@ -29,7 +29,7 @@ from sphrun.deck.yamlfile import read_yaml_string
 from sphrun.errors import ModelError
 from sphrun.model.build import build_model
 from sphrun.post import metrics
-from sphrun.solver.loop import SPHRun
+from sphrun.solver.integrator import Integrator
 
 
 # ------------------------------------------------------------------------------------------------
@@ -86,14 +86,14 @@ def test_point_impact_on_free_wall_is_perfectly_inelastic(ratio):
     M = ratio * m
     model = build_model(read_yaml_string(ONE % M))
     assert model.walls[0].moving == (M, 0.0) and model.particles.mass[0] == pytest.approx(m, rel=1e-12)
-    run = SPHRun(model)
+    run = Integrator(model)
     p0 = -m * V_P
     e0 = 0.5 * m * V_P ** 2
     rec = []
 
     def obs(st):
         ws = st.walls[0]
-        rec.append((run.mass[0] * run.vh[0, 0] + ws.mass * ws.velocity, st.kinetic_energy + st.stonewall_energy,
+        rec.append((run.sph.mass[0] * run.sph.vh[0, 0] + ws.mass * ws.velocity, st.kinetic_energy + st.stonewall_energy,
                     st.x[0, 0] - ws.position, ws.velocity))
 
     res = run.run(observer=obs)
@@ -104,7 +104,7 @@ def test_point_impact_on_free_wall_is_perfectly_inelastic(ratio):
     uc = p0 / (m + M)  # common velocity of the perfectly inelastic impact
     ws = res.state.walls[0]
     assert ws.velocity == pytest.approx(uc, rel=1e-12)
-    assert run.vh[0, 0] == pytest.approx(uc, rel=1e-12) and res.state.v[0, 0] == pytest.approx(uc, rel=1e-12)
+    assert run.sph.vh[0, 0] == pytest.approx(uc, rel=1e-12) and res.state.v[0, 0] == pytest.approx(uc, rel=1e-12)
     assert ws.energy == pytest.approx(0.5 * m * M / (m + M) * V_P ** 2, rel=1e-12)  # dissipated
     assert res.state.kinetic_energy == pytest.approx(0.5 * (m + M) * uc ** 2, rel=1e-12)  # point + wall
     assert np.abs(rec[:, 1] / e0 - 1).max() < 1e-12  # KE (with the wall's) + stonewall energy = initial
@@ -183,9 +183,7 @@ def _record(run):
 
     def obs(st):
         ws = st.walls[0]
-        pm = float((run.mass * run.vh[:, 0]).sum())
-        if run.fem is not None:
-            pm += float((run.fem.mass * run.fem.vh[:, 0]).sum())
+        pm = sum(float((b.mass * b.vh[:, 0]).sum()) for b in run.bodies)  # particles and nodes
         rec.append((st.t, pm + ws.mass * ws.velocity, ws.velocity, ws.normal_force, st.energy_ratio,
                     st.stonewall_energy))
 
@@ -216,7 +214,7 @@ def _free_wall_checks(rec, m_b, M, c, tol):
 def free_bar():
     M = 2 * M_BAR
     model = build_model(read_yaml_string(BAR % (3.0e-5, -V0, M, 0.0)))
-    run = SPHRun(model)
+    run = Integrator(model)
     rec, obs = _record(run)
     res = run.run(observer=obs)
     return res, rec, M
@@ -257,7 +255,7 @@ def test_elastic_bar_fem_on_free_wall_exact_1d():
     m_b = RHO * math.pi * 2.0 ** 2 * L
     M = 2 * m_b
     model = build_model(read_yaml_string(FEM_BAR % M))
-    run = SPHRun(model)
+    run = Integrator(model)
     assert float(run.fem.mass.sum()) == pytest.approx(m_b, rel=1e-12)
     rec, obs = _record(run)
     res = run.run(observer=obs)
@@ -287,8 +285,8 @@ RIGIDWALL_PLANAR_MOVING: {XH: 1.0, MASS: %r}
 
 def test_sph_particles_and_fem_nodes_share_the_wall():
     model = build_model(read_yaml_string(SIDE_BY_SIDE % 1.0e-6))
-    run = SPHRun(model)
-    p0 = float((run.mass * model.particles.v[:, 0]).sum() + (run.fem.mass * model.nodes.v[:, 0]).sum())
+    run = Integrator(model)
+    p0 = float((run.sph.mass * model.particles.v[:, 0]).sum() + (run.fem.mass * model.nodes.v[:, 0]).sum())
     rec, obs = _record(run)
     res = run.run(observer=obs)
     assert res.stop_reason == "endtim"
@@ -300,9 +298,9 @@ def test_sph_particles_and_fem_nodes_share_the_wall():
     assert (st.nx[:, 0] - ws.position).min() >= -1e-9  # nodes: contact thickness 0
     assert (st.x[:, 0] - ws.position).min() >= 0.5 * (1 - 1e-9)  # particles: half their 1 mm spacing
     # SPH and solid parts do not interact: each body's momentum changed only through the shared wall
-    p_sph = float((run.mass * run.vh[:, 0]).sum())
+    p_sph = float((run.sph.mass * run.sph.vh[:, 0]).sum())
     p_fem = float((run.fem.mass * run.fem.vh[:, 0]).sum())
-    assert p_sph > float((run.mass * model.particles.v[:, 0]).sum()) * 0.99
+    assert p_sph > float((run.sph.mass * model.particles.v[:, 0]).sum()) * 0.99
     assert p_fem > float((run.fem.mass * model.nodes.v[:, 0]).sum()) * 0.99
 
 

@@ -13,7 +13,7 @@ from sphrun.cli import main
 from sphrun.deck.yamlfile import read_yaml_string
 from sphrun.model.build import build_model
 from sphrun.post import metrics
-from sphrun.solver.loop import SPHRun
+from sphrun.solver.integrator import Integrator
 from pathlib import Path
 
 ROOT = Path(__file__).resolve().parents[2]
@@ -84,7 +84,7 @@ def test_two_parts_momentum_and_cont(cont):
     model = build_model(read_yaml_string(TWO_BARS % cont))
     m = model.particles.mass
     p0 = (m[:, None] * model.particles.v).sum(axis=0)
-    run = SPHRun(model)
+    run = Integrator(model)
     res = run.run()
     st = res.state
     p1 = (m[:, None] * st.v).sum(axis=0)
@@ -103,10 +103,10 @@ def test_threads_1_and_2_agree():
     old = numba.get_num_threads()
     try:
         numba.set_num_threads(1)
-        a = SPHRun(deck).run().state
+        a = Integrator(deck).run().state
         numba.set_num_threads(min(2, numba.config.NUMBA_NUM_THREADS))
         deck2 = api.build(DECKS / "taylor_bar.yaml", ["CONTROL_TERMINATION.ENDCYC=20"])[1]
-        b = SPHRun(deck2).run().state
+        b = Integrator(deck2).run().state
     finally:
         numba.set_num_threads(old)
     assert a.cycle == b.cycle == 20
@@ -115,7 +115,7 @@ def test_threads_1_and_2_agree():
 
 def test_taylor_bar_short_energy_ratio():
     model = api.build(DECKS / "taylor_bar.yaml", ["CONTROL_TERMINATION.ENDTIM=5.0e-5"])[1]
-    res = SPHRun(model).run()
+    res = Integrator(model).run()
     st = res.state
     assert res.stop_reason == "endtim"
     assert abs(st.energy_ratio - 1) < 0.02
@@ -144,10 +144,10 @@ def test_skin_lists_give_the_every_cycle_result():
     at every cycle up to the order of the additions (the slab colouring of sph.pairs depends on the
     positions at the build, so the pairs are summed in another order: round-off, 1e-12 relative)."""
     sets = ["CONTROL_TERMINATION.ENDCYC=40"]
-    a = SPHRun(api.build(DECKS / "taylor_bar.yaml", sets)[1])
+    a = Integrator(api.build(DECKS / "taylor_bar.yaml", sets)[1])
     ra = a.run()
-    b = SPHRun(api.build(DECKS / "taylor_bar.yaml", sets)[1])
-    b.cache.skin = 0.0  # rebuild at every cycle
+    b = Integrator(api.build(DECKS / "taylor_bar.yaml", sets)[1])
+    b.sph.passes.cache.skin = 0.0  # rebuild at every cycle
     rb = b.run()
     assert rb.neighbour_builds == 41 and ra.neighbour_builds < 41
     for name in ("v", "s", "e"):
@@ -171,18 +171,18 @@ BOUNDARY_SPC_NODE: [[1, 0, 1, 1, 1]]
 
 def test_spc_fixes_a_particle_and_maxv_deactivates_or_caps():
     model = build_model(read_yaml_string(SMALL % "1.0e15"))
-    st = SPHRun(model).run().state
+    st = Integrator(model).run().state
     assert np.array_equal(st.x[0], model.particles.x[0]) and np.all(st.v[0] == 0)  # particle id 1 fixed
     assert not np.array_equal(st.x[1], model.particles.x[1])
     speeds = np.linalg.norm(model.particles.v, axis=1)
     limit = float(np.median(speeds))
-    run = SPHRun(build_model(read_yaml_string(SMALL % repr(limit))))
+    run = Integrator(build_model(read_yaml_string(SMALL % repr(limit))))
     st = run.run().state
     assert 0 < (~st.active).sum() < len(speeds)  # faster than MAXV -> deactivated
-    assert np.linalg.norm(run.vh[st.active], axis=1).max() <= limit  # no active particle is faster
-    run = SPHRun(build_model(read_yaml_string(SMALL % repr(-limit))))  # MAXV < 0: speed capped
+    assert np.linalg.norm(run.sph.vh[st.active], axis=1).max() <= limit  # no active particle is faster
+    run = Integrator(build_model(read_yaml_string(SMALL % repr(-limit))))  # MAXV < 0: speed capped
     st = run.run().state
-    assert st.active.all() and np.linalg.norm(run.vh, axis=1).max() <= limit * (1 + 1e-12)
+    assert st.active.all() and np.linalg.norm(run.sph.vh, axis=1).max() <= limit * (1 + 1e-12)
 
 
 def test_field_states_report_the_neighbour_count_of_their_state(tmp_path):
@@ -215,12 +215,12 @@ def test_non_finite_positions_stop_the_run_before_the_neighbour_search(tmp_path)
     """A NaN position (here injected) ends the run with stop reason `nonfinite` naming the particle,
     and the outputs written so far stay; the lists are never built from it."""
     model = api.build(DECKS / "taylor_bar.yaml", ["CONTROL_TERMINATION.ENDCYC=50"])[1]
-    run = SPHRun(model)
+    run = Integrator(model)
 
     def poison(st):
         if st.cycle == 10:
             st.x[7, 1] = np.nan
-            run.cache.x_build = None  # force a list build on the next cycle
+            run.sph.passes.cache.x_build = None  # force a list build on the next cycle
 
     res = run.run(observer=poison)
     assert res.stop_reason == "nonfinite" and res.cycles == 10

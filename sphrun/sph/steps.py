@@ -1,5 +1,5 @@
 """Per-particle steps of the SPH cycle, jitted (one pass over the particles each instead of a dozen
-numpy temporaries; same arithmetic as the equations in :mod:`sphrun.solver.loop`)."""
+numpy temporaries; same arithmetic as the equations in :mod:`sphrun.sph.body`)."""
 
 from __future__ import annotations
 

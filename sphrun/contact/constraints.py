@@ -1,0 +1,154 @@
+"""Constraints the integrator applies to every body: SPC, rigid walls (fixed and moving), MAXV,
+symmetry planes.
+
+Each constraint acts on the bodies of :mod:`sphrun.solver.body` through their protocol only, so a
+wall acts on SPH particles and FEM nodes through one path. In a cycle (sphrun.solver.integrator):
+
+* ``velocities(dt, t)`` after the kick, on v^(n+½), in this order: SPC (fixed dofs get zero
+  velocity), every rigid wall (:mod:`sphrun.contact.rigidwall`: kinematic contact on each body's
+  ``wall_points``; a moving wall solves its own velocity together with all the points it tracks),
+  MAXV (``*CONTROL_SPH`` MAXV > 0 deactivates particles faster than MAXV, < 0 caps their speed);
+* ``accelerations()`` after the force pass: a fixed dof has zero acceleration (its reaction
+  cancels the force), so the reported velocity of a fixed dof is zero too;
+* energies: the stonewall energy of the walls and ½ M u² of the moving walls (glstat);
+* ``ghosts`` (symmetry planes, :mod:`sphrun.contact.symmetry`): reflected rows a constraint adds to
+  an SPH body's neighbour tables.
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .rigidwall import apply_wall, moving_wall_step, wall_kinetic_energy
+from .symmetry import build_ghosts
+
+
+class SPC:
+    """``*BOUNDARY_SPC`` fixed dofs of every body."""
+
+    def __init__(self, bodies):
+        self.sets = []
+        for b in bodies:
+            idx, mask = b.spc_dofs()
+            if len(idx):
+                self.sets.append((b, idx, mask))
+
+    def velocities(self, dt: float, t: float) -> None:
+        for b, idx, mask in self.sets:
+            b.vh[idx] = np.where(mask, 0.0, b.vh[idx])
+
+    def accelerations(self) -> None:
+        for b, idx, mask in self.sets:
+            a = b.acceleration
+            a[idx] = np.where(mask, 0.0, a[idx])
+
+
+class RigidWalls:
+    """Every ``*RIGIDWALL_PLANAR`` (fixed, ``_FINITE``, ``_FORCES``, ``_MOVING``) on every body."""
+
+    def __init__(self, model, state, bodies):
+        self.walls = model.walls
+        self.state = state
+        self.bodies = bodies
+        self.icont = model.control.icont
+
+    def _sets(self, w) -> list:
+        sets = [b.wall_points(w, self.icont) for b in self.bodies]
+        return [s for s in sets if s is not None]
+
+    def velocities(self, dt: float, t: float) -> None:
+        out = np.zeros(5)
+        for w, ws in zip(self.walls, self.state.walls):
+            sets = self._sets(w)
+            if w.moving is not None:  # RIGIDWALL_PLANAR_MOVING: one wall velocity with all its points
+                moving_wall_step(w, ws, dt, t, sets)
+                continue
+            if not (w.birth <= t <= w.death) or not sets:
+                ws.force[:] = 0.0
+                ws.normal_force = 0.0
+                continue
+            n = np.asarray(w.normal, dtype=np.float64)
+            if w.finite is not None:
+                lvec, mvec, lenl, lenm = np.asarray(w.finite[0]), np.asarray(w.finite[1]), w.finite[2], w.finite[3]
+            else:
+                lvec, mvec, lenl, lenm = np.zeros(3), np.zeros(3), 0.0, 0.0
+            point = np.asarray(w.point, dtype=np.float64)
+            total = np.zeros(5)
+            for x, v, vold, m, thick, held, idx in sets:
+                apply_wall(x, v, vold, m, thick, held, idx, point, n, w.fric, w.finite is not None, lvec, mvec,
+                           lenl, lenm, dt, out)
+                total += out
+            ws.force[:] = total[:3]
+            ws.normal_force = float(-(total[:3] @ n))
+            ws.energy += float(total[3])
+
+    def accelerations(self) -> None:
+        pass
+
+    def stonewall_energy(self) -> float:
+        return float(sum(w.energy for w in self.state.walls))
+
+    def kinetic_energy(self) -> float:
+        return wall_kinetic_energy(self.walls, self.state.walls)  # moving rigid walls, ½ M u²
+
+
+class MaxVelocity:
+    """``*CONTROL_SPH`` MAXV on the SPH bodies: > 0 deactivates faster particles, < 0 caps the speed."""
+
+    def __init__(self, maxv: float, bodies):
+        self.maxv = float(maxv)
+        self.bodies = [b for b in bodies if b.kind == "sph"]
+
+    def velocities(self, dt: float, t: float) -> None:
+        maxv = self.maxv
+        for b in self.bodies:
+            v = b.vh
+            speed = np.sqrt((v ** 2).sum(axis=1))
+            if maxv > 0:
+                over = (speed > maxv) & b.state.active
+                if over.any():
+                    b.deactivate(over)
+            else:
+                over = speed > -maxv
+                v[over] *= (-maxv / speed[over])[:, None]
+
+    def accelerations(self) -> None:
+        pass
+
+
+class SymmetryPlanes:
+    """``*BOUNDARY_SPH_SYMMETRY_PLANE``: ghost rows for the neighbour tables of the SPH bodies."""
+
+    def __init__(self, planes):
+        self.planes = list(planes)
+
+    def ghosts(self, x: np.ndarray, use: np.ndarray, band: float):
+        """(source index, reflection matrix, offset) of the ghosts of the particles within ``band``."""
+        return build_ghosts(x, use, self.planes, band)
+
+    def velocities(self, dt: float, t: float) -> None:
+        pass  # the ghosts mirror the real particles' motion when the tables are packed
+
+    def accelerations(self) -> None:
+        pass
+
+
+class Constraints:
+    """The constraints of one Model, in the order they act."""
+
+    def __init__(self, model, state, bodies):
+        self.walls = RigidWalls(model, state, bodies)
+        self.items = [SPC(bodies), self.walls]
+        if model.control.maxv != 0.0:
+            self.items.append(MaxVelocity(model.control.maxv, bodies))
+        self.symmetry = SymmetryPlanes(model.symmetry) if model.symmetry else None
+        if self.symmetry is not None:
+            self.items.append(self.symmetry)
+
+    def velocities(self, dt: float, t: float) -> None:
+        for c in self.items:
+            c.velocities(dt, t)
+
+    def accelerations(self) -> None:
+        for c in self.items:
+            c.accelerations()

@@ -1,0 +1,208 @@
+"""The pair interactions of one SPH body: neighbour lists, symmetry ghosts, packed tables, the passes.
+
+:class:`PairPasses` is owned by :class:`sphrun.sph.body.SPHBody`. It keeps what the pair passes of
+:mod:`sphrun.sph.pairs` need between calls (the half lists and their skin cache, the ghost rows a
+symmetry-plane constraint adds, the packed per-particle tables, the renormalisation matrices B of
+the current positions) and runs the passes of one formulation on the body's arrays:
+
+* :meth:`neighbours` -- half lists when the skin is used up (:class:`sphrun.sph.neighbours.NeighbourCache`);
+  a constraint may add ghost rows (``ghost_source``, the symmetry planes of
+  :class:`sphrun.contact.constraints.SymmetryPlanes`): reflected copies of the particles within one
+  search radius of a plane, appearing only as neighbours of real ones;
+* :meth:`forces` -- a_i and the heating of the force pass at the current positions (stress divergence,
+  artificial viscosity, artificial stress when on; B of the rate pass reused, see below);
+* :meth:`velocity_gradient` -- L_i, with B_i = M_i^-1 computed once per cycle for the renormalised forms;
+* :meth:`xsph` -- the XSPH drift correction; :meth:`neighbour_counts` -- for the outputs.
+
+The equations are those of :mod:`sphrun.sph.pairs` (and its reference twin :mod:`sphrun.sph.rates`).
+"""
+
+from __future__ import annotations
+
+import numpy as np
+
+from .. import kernels
+from ..contact.symmetry import refresh_ghosts
+from . import forms, pairs
+from .neighbours import NeighbourCache, half_lists
+
+_NO_B = np.zeros((1, 3, 3))  # placeholder B of the forms without renormalisation (never read)
+
+
+class PairPasses:
+    """Neighbour lists, ghosts, tables and the pair passes of one SPH body (see the module docstring)."""
+
+    def __init__(self, body, form: forms.FormSpec):
+        c = body.model.control
+        n = body.n
+        self.body = body
+        self.form = form
+        self.all_cubic = bool(n) and bool(np.all(body.kid == kernels.CUBIC))  # vectorised passes
+        self.kappa = np.array([kernels.support(int(k)) for k in body.kid]) if n else np.zeros(0)
+        h0 = body.h0
+        h_ref = float(h0[h0 > 0].min()) if n and (h0 > 0).any() else 1.0
+        # Verlet skin (see NeighbourCache): exact lists, fewer rebuilds. 0.3 h: the pair passes reject the
+        # extra entries before the square root, so halving the builds of 0.15 h (Taylor bar: 50 -> 26 in
+        # 400 cycles) costs little (bench/README.md)
+        self.skin = 0.3 * h_ref
+        self.cache = NeighbourCache(c.ncbs, self.skin)
+        self.width = max(int(c.nmneigh), 8)
+        self.lists = None  # sph.neighbours.HalfLists (each pair once, slab colouring)
+        self.as_eps = c.as_eps
+        self.as_n = c.as_n
+        self.av = (c.av_alpha, c.av_beta)
+        self.cont = c.cont
+        self.ghost_source = None  # a constraint that adds ghost rows (contact.constraints.SymmetryPlanes)
+        self.ghost_src = np.zeros(0, dtype=np.int64)
+        self.ghost_M = np.zeros((0, 3, 3))
+        self.ghost_b = np.zeros((0, 3))
+        self._tables: dict[int, np.ndarray] = {}  # packed tables of the pair passes, by width
+        self._R = np.zeros((n, 6)) if c.as_eps > 0 else np.zeros((0, 6))  # artificial stress R (+ ghosts)
+        self._M = np.zeros((n, 6)) if form.renormalise else np.zeros((0, 6))
+        self._nc = np.zeros(n, dtype=np.int64)
+        self._B = None  # renormalisation matrices of real + ghost particles (renormalised forms)
+        self._B_inter = None
+        self.renorm_stats = {"passes": 0, "fallbacks": 0, "max_fallbacks": 0}
+
+    # -- state for save/restore ------------------------------------------------------------------------
+    def save(self) -> dict:
+        import copy
+
+        return {"lists": copy.deepcopy(self.lists), "cache": copy.deepcopy(self.cache), "width": self.width,
+                "ghosts": (self.ghost_src.copy(), self.ghost_M.copy(), self.ghost_b.copy()),
+                "renorm_stats": dict(self.renorm_stats)}
+
+    def restore(self, saved: dict) -> None:
+        import copy
+
+        self.lists = copy.deepcopy(saved["lists"])
+        self.cache = copy.deepcopy(saved["cache"])
+        self.width = saved["width"]
+        self.ghost_src, self.ghost_M, self.ghost_b = (a.copy() for a in saved["ghosts"])
+        self.renorm_stats = dict(saved["renorm_stats"])
+        self._B = self._B_inter = None
+
+    # -- tables ----------------------------------------------------------------------------------------
+    def ext(self, inter: np.ndarray):
+        """Arrays over real + ghost particles for the pair loops (no copy without symmetry planes)."""
+        b = self.body
+        st = b.state
+        g = len(self.ghost_src)
+        if g == 0:
+            return (st.x, b.vh, b.mass, st.rho, st.h, b.kid, st.s, st.p, b.c, inter, b.part_ids)
+        src = self.ghost_src
+        n = b.n
+        x = np.empty((n + g, 3))
+        v = np.empty((n + g, 3))
+        s = np.empty((n + g, 3, 3))
+        x[:n] = st.x
+        v[:n] = b.vh
+        s[:n] = st.s
+        refresh_ghosts(n, src, self.ghost_M, self.ghost_b, x, v, s)
+
+        def cat(a):
+            return np.concatenate([a, a[src]])
+
+        return (x, v, cat(b.mass), cat(st.rho), cat(st.h), cat(b.kid), s, cat(st.p), cat(b.c), cat(inter),
+                cat(b.part_ids))
+
+    def table(self, inter: np.ndarray, fluid: bool, stress: bool) -> np.ndarray:
+        """The packed particle table of one pair pass (sph.pairs.pack), real rows then ghost rows."""
+        x, v, m, rho, h, kid, s, p, c, it, _ = self.ext(inter)
+        g = len(self.ghost_src)
+        sp = self.body.spacing if not g else np.concatenate([self.body.spacing, self.body.spacing[self.ghost_src]])
+        on = self.as_eps > 0
+        R = self._R
+        if stress and on:
+            if len(R) != len(x):  # real + ghost rows
+                R = self._R = np.empty((len(x), 6))
+            pairs.artificial_stress(len(x), s, p, rho, self.as_eps, R)
+        ncol = pairs.NCOL_AS if stress and on else pairs.NCOL
+        P = self._tables.get(ncol)
+        if P is None or P.shape[0] != len(x):  # kept between passes (no fresh pages every pass)
+            P = self._tables[ncol] = np.empty((len(x), ncol))
+        pairs.pack(len(x), x, v, m, rho, h, kid, s, p, c, it, sp, fluid, R, P)
+        return P
+
+    # -- passes ----------------------------------------------------------------------------------------
+    def neighbours(self, inter: np.ndarray, force: bool = False) -> None:
+        b = self.body
+        x0 = b.state.x
+        reach = self.kappa * b.state.h
+        if not force and not self.cache.needs_rebuild(x0, reach):
+            self.cache.tick()
+            return
+        if self.ghost_source is not None:
+            band = float(reach[inter].max() if inter.any() else 0.0) + self.skin
+            self.ghost_src, self.ghost_M, self.ghost_b = self.ghost_source.ghosts(x0, inter, band)
+        src = self.ghost_src
+        x = x0 if not len(src) else np.concatenate([x0, np.einsum("gab,gb->ga", self.ghost_M, x0[src])
+                                                    + self.ghost_b])
+        rr = reach if not len(src) else np.concatenate([reach, reach[src]])
+        use = inter if not len(src) else np.concatenate([inter, inter[src]])
+        part = b.part_ids if not len(src) else np.concatenate([b.part_ids, b.part_ids[src]])
+        self.lists = half_lists(x, rr, part, use, b.n, self.cont, self.skin, self.width)
+        self.width = self.lists.width
+        self.cache.built(x0, reach)
+
+    def forces(self, inter: np.ndarray, acc: np.ndarray, heat: np.ndarray) -> None:
+        """acc and heat of the force pass at the current positions (real particles)."""
+        F = self.form
+        n = self.body.n
+        P = self.table(inter, F.fluid, True)
+        # B of the rate pass at these positions is reused (h and rho moved by one step's O(dt) change)
+        B = self.renorm_matrices(inter, P, reuse=True) if F.renormalise else _NO_B
+        hl = self.lists
+        a_alpha, a_beta = self.av
+        if self.all_cubic and not self.as_eps > 0:  # the vectorised pass (same equations)
+            pairs.forces_cubic(n, P, hl.order, hl.sstart, hl.off, hl.nb, a_alpha, a_beta, F.symmetric_h, F.fluid,
+                               F.renormalise, B, max(hl.maxrow, 1), acc, heat)
+        else:
+            pairs.forces(n, P, hl.order, hl.sstart, hl.off, hl.nb, a_alpha, a_beta, F.symmetric_h, F.fluid,
+                         F.renormalise, B, self.as_n, acc, heat)
+
+    def renorm_matrices(self, inter, P, reuse: bool) -> np.ndarray:
+        """B_i = M_i^-1 (guarded, sph.pairs.moment_matrices / inverse_moments) of real particles, reflected
+        onto the ghosts like the stress (B' = M B M^T); computed once per cycle in the rate pass."""
+        if reuse and self._B is not None and len(self._B) == len(P) and np.array_equal(self._B_inter, inter):
+            return self._B
+        n = self.body.n
+        B = np.empty((len(P), 3, 3))
+        status = np.zeros(n, dtype=np.int64)
+        hl = self.lists
+        pairs.moment_matrices(n, P, hl.order, hl.sstart, hl.off, hl.nb, self.form.symmetric_h, self.form.fluid,
+                              self._M, self._nc)
+        pairs.inverse_moments(n, self._M, self._nc, forms.MIN_NEIGHBOURS, forms.COND_MAX, B, status)
+        if len(P) > n:
+            src, Mg = self.ghost_src, self.ghost_M
+            B[n:] = np.einsum("gab,gbc,gdc->gad", Mg, B[src], Mg)
+        nf = int(np.count_nonzero(status[inter]))
+        rs = self.renorm_stats
+        rs["passes"] += 1
+        rs["fallbacks"] += nf
+        rs["max_fallbacks"] = max(rs["max_fallbacks"], nf)
+        self._B, self._B_inter = B, inter.copy()
+        return B
+
+    def velocity_gradient(self, inter: np.ndarray, L: np.ndarray) -> None:
+        F = self.form
+        n = self.body.n
+        P = self.table(inter, F.fluid, False)
+        B = self.renorm_matrices(inter, P, reuse=False) if F.renormalise else _NO_B
+        hl = self.lists
+        if self.all_cubic:
+            pairs.velocity_gradient_cubic(n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid,
+                                          F.renormalise, B, max(hl.maxrow, 1), L)
+        else:
+            pairs.velocity_gradient(n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid,
+                                    F.renormalise, B, L)
+
+    def xsph(self, inter: np.ndarray, eps: float, dv: np.ndarray) -> None:
+        P = self.table(inter, False, False)
+        hl = self.lists
+        pairs.xsph(self.body.n, P, hl.order, hl.sstart, hl.off, hl.nb, eps, dv)
+
+    def neighbour_counts(self, inter: np.ndarray, out: np.ndarray) -> None:
+        P = self.table(inter, False, False)
+        hl = self.lists
+        pairs.neighbour_counts(self.body.n, P, hl.order, hl.sstart, hl.off, hl.nb, out)
