@@ -39,7 +39,7 @@ def check(path: str | os.PathLike, sets: list[str] | None = None, params: dict |
     """What ``sphrun check`` reports, as the JSON document of the conventions page (plus details)."""
     import math
 
-    from .kernels_names import kernel_name
+    from .kernels import kernel_name
     from .model.build import FORM_NAMES, stable_dt
     from .model.model import EOS_NAMES, SPH
 

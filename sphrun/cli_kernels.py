@@ -7,7 +7,7 @@
 * ``--plot DIR``: one PNG per kernel (W, W', W'' against q), an overlay of all kernels and the
   accuracy-study plots (needs the ``plot`` extra).
 
-The numbers come from :mod:`sphrun.kernel_checks`; see ``docs/kernels.md``.
+The numbers come from :mod:`sphrun.kernels.checks`; see ``docs/kernels.md``.
 """
 
 from __future__ import annotations
@@ -18,7 +18,7 @@ import sys
 
 import click
 
-from . import kernel_checks as KC
+from .kernels import checks as KC
 
 
 def _fmt(v) -> str:
@@ -93,7 +93,7 @@ def kernels(as_json: bool, plot_dir: str | None) -> None:
     cslh = 1.2
     table = KC.kernel_table(cslh=cslh)
     if plot_dir is not None:
-        from .kernel_plots import write_all
+        from .kernels.plots import write_all
 
         paths = write_all(plot_dir)
         stream = sys.stderr if as_json else sys.stdout

@@ -1,4 +1,4 @@
-"""Tests of sphrun.kernel_checks: property verdicts, delta-property order, lattice sums, accuracy study.
+"""Tests of sphrun.kernels.checks: property verdicts, delta-property order, lattice sums, accuracy study.
 
 Expected values are independent of the code under test: the verdict pattern and special values
 stated by the issue / theory reference (theta'(0) = -3/4, jump e^-9), closed-form Fourier
@@ -15,8 +15,8 @@ import math
 import numpy as np
 import pytest
 
-from sphrun import kernel_checks as KC
 from sphrun import kernels as K
+from sphrun.kernels import checks as KC
 
 
 # ---------------------------------------------------------------- verdict pattern

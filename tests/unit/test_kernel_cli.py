@@ -9,8 +9,8 @@ import sys
 import pytest
 from click.testing import CliRunner
 
-from sphrun import kernel_checks as KC
 from sphrun import kernels as K
+from sphrun.kernels import checks as KC
 from sphrun.cli_kernels import kernels
 from sphrun.errors import SphrunError
 
@@ -75,7 +75,7 @@ def test_plot_directory(tmp_path, monkeypatch):
 
 def test_kernel_figure_labels():
     pytest.importorskip("matplotlib")
-    from sphrun import kernel_plots as KP
+    from sphrun.kernels import plots as KP
 
     for kid in (K.CUBIC, K.GAUSSIAN_PAPER):
         fig = KP.kernel_figure(kid)
@@ -90,7 +90,7 @@ def test_kernel_figure_labels():
 
 
 def test_missing_matplotlib_message(monkeypatch):
-    from sphrun import kernel_plots as KP
+    from sphrun.kernels import plots as KP
 
     monkeypatch.setitem(sys.modules, "matplotlib", None)  # import now raises ImportError
     with pytest.raises(SphrunError, match=r"pip install 'sphrun\[plot\]'"):

@@ -1,15 +1,9 @@
 """*SECTION_SPH, *SECTION_SOLID, *HOURGLASS. Layouts: LS-DYNA keyword reference §4, §9, §11."""
 
+from ...kernels.names import KERNEL_NAMES
 from ..schema import REGISTRY, TITLE_OPTION, F, I, Keyword, When, card
 
 G = "section"
-
-# LS-DYNA's SPHKERN 0-3 plus sphrun's extra kernels (conventions: codes >= 10).
-KERNEL_NAMES = (
-    ("cubic_spline", 0), ("cubic", 0), ("quintic", 1), ("quintic_spline", 1),
-    ("quadratic", 2), ("quadratic_spline", 2), ("quartic", 3), ("quartic_spline", 3),
-    ("lucy", 10), ("gaussian", 11), ("wendland_c2", 12), ("wendland_c4", 13), ("wendland_c6", 14),
-)
 
 REGISTRY.add(Keyword("SECTION_SPH", (card(
     I("SECID", None, "section id referenced by *PART", required=True),

@@ -92,6 +92,8 @@ from dataclasses import dataclass
 
 from numba import njit
 
+from .names import ALIASES
+
 # ----------------------------------------------------------------------------- kernel ids
 CUBIC = 0
 QUINTIC = 1
@@ -480,17 +482,6 @@ KERNELS: dict[int, KernelInfo] = {
 SOLVER_KERNELS: tuple[int, ...] = tuple(k for k, v in KERNELS.items() if v.solver_allowed)
 REFERENCE_KERNELS: tuple[int, ...] = tuple(k for k, v in KERNELS.items() if not v.solver_allowed)
 
-_ALIASES: dict[str, int] = {
-    "cubic_spline": CUBIC, "cubic": CUBIC, "cubic_b_spline": CUBIC, "m4": CUBIC,
-    "quintic": QUINTIC, "quintic_spline": QUINTIC, "m6": QUINTIC,
-    "quadratic": QUADRATIC, "quadratic_spline": QUADRATIC,
-    "quartic": QUARTIC, "quartic_spline": QUARTIC, "m5": QUARTIC,
-    "lucy": LUCY, "gaussian": GAUSSIAN,
-    "wendland_c2": WENDLAND_C2, "wendland_c4": WENDLAND_C4, "wendland_c6": WENDLAND_C6,
-    "lucy_paper": LUCY_PAPER, "gaussian_paper": GAUSSIAN_PAPER, "cubic_liu_liu": CUBIC_LIULIU,
-}
-
-
 def kernel_id(name_or_code: int | str, allow_reference: bool = False) -> int:
     """Map a YAML kernel name (``"cubic_spline"``, ``"wendland_c4"`` ...) or a SPHKERN code to its id.
 
@@ -510,7 +501,7 @@ def kernel_id(name_or_code: int | str, allow_reference: bool = False) -> int:
         try:
             kid = int(key)
         except ValueError:
-            kid = _ALIASES.get(key)
+            kid = ALIASES.get(key)
     if kid is not None and kid in KERNELS and (allow_reference or KERNELS[kid].solver_allowed):
         return kid
     allowed = [k for k in KERNELS if allow_reference or KERNELS[k].solver_allowed]

@@ -66,7 +66,7 @@ support in the study), so the normalisations are the same for every kernel and h
 untruncated Gaussian is cut at 5h in this study (e^-25 of its peak neglected). The Liu-Liu cubic is
 left out of the default kernel list (it is the same W as the cubic).
 
-``python -m sphrun.kernel_checks`` prints the tables of ``docs/kernels.md``.
+``python -m sphrun.kernels.checks`` prints the tables of ``docs/kernels.md``.
 """
 
 from __future__ import annotations
@@ -77,7 +77,7 @@ from dataclasses import dataclass, field
 import numpy as np
 from numba import njit
 
-from . import kernels as K
+from . import functions as K
 
 NORMALISATION_TOL = 1e-6
 SMOOTHNESS_TOL = 1e-6
@@ -703,5 +703,5 @@ def markdown_report(records: list[dict] | None = None, h_over_dx: float = 1.2) -
     return "\n".join(out)
 
 
-if __name__ == "__main__":  # python -m sphrun.kernel_checks
+if __name__ == "__main__":  # python -m sphrun.kernels.checks
     print(markdown_report())

@@ -18,9 +18,9 @@ from pathlib import Path
 
 import numpy as np
 
-from . import kernel_checks as KC
-from . import kernels as K
-from .errors import SphrunError
+from ..errors import SphrunError
+from . import checks as KC
+from . import functions as K
 
 PLOT_DIM = 3
 _COLUMNS = (
