@@ -1,7 +1,7 @@
 """Error types of sphrun.
 
 A user's mistake is a :class:`SphrunError`; the command line renders it through
-:func:`sphrun.render.render_error` (file, line, keyword, field, what was expected, a caret
+:func:`sphrun.cli.render.render_error` (file, line, keyword, field, what was expected, a caret
 under the offending columns) and exits with code 2. Anything else escaping is a bug in sphrun.
 """
 

@@ -11,7 +11,7 @@ from click.testing import CliRunner
 
 from sphrun import kernels as K
 from sphrun.kernels import checks as KC
-from sphrun.cli_kernels import kernels
+from sphrun.cli.kernels import kernels
 from sphrun.errors import SphrunError
 
 

@@ -2,7 +2,7 @@
 
 from __future__ import annotations
 
-from .errors import DeckError, SphrunError
+from ..errors import DeckError, SphrunError
 
 
 def render_error(err: SphrunError) -> str:

@@ -18,7 +18,8 @@ import sys
 
 import click
 
-from .kernels import checks as KC
+from ..kernels import checks as KC
+from .console import console_out
 
 
 def _fmt(v) -> str:
@@ -39,8 +40,6 @@ _SHORT = {"normalisation": "normalised", "compact_support": "compact", "positivi
 def _render_table(table: list[dict], cslh: float) -> None:
     from rich import box
     from rich.table import Table
-
-    from .cli import console_out
 
     console = console_out()
     t1 = Table(title="sphrun smoothing kernels: W = alpha_d h^-d theta(r/h), W = 0 for r >= R",
@@ -93,7 +92,7 @@ def kernels(as_json: bool, plot_dir: str | None) -> None:
     cslh = 1.2
     table = KC.kernel_table(cslh=cslh)
     if plot_dir is not None:
-        from .kernels.plots import write_all
+        from ..kernels.plots import write_all
 
         paths = write_all(plot_dir)
         stream = sys.stderr if as_json else sys.stdout

@@ -1,9 +1,5 @@
-"""The ``sphrun`` command line: a thin click layer over :mod:`sphrun.api`.
-
-Every user mistake arrives here as a :class:`sphrun.errors.SphrunError`, is rendered by
-:func:`sphrun.render.render_error` on stderr and ends the process with its exit code (2 for input
-errors); no traceback is shown for it.
-"""
+"""The click group ``sphrun`` and its commands (``kernels`` is in :mod:`sphrun.cli.kernels`); :func:`main`
+is the console entry point."""
 
 from __future__ import annotations
 
@@ -11,8 +7,10 @@ import sys
 
 import click
 
-from . import __version__
-from .errors import SphrunError
+from .. import __version__
+from ..errors import SphrunError
+from .console import console_out
+from .kernels import kernels as kernels_cmd
 from .render import render_error
 
 
@@ -31,7 +29,7 @@ def cli() -> None:
 @click.option("--param", "params", multiple=True, metavar="NAME=V", help="Set a *PARAMETER.")
 def convert_cmd(src: str, dst: str, lsdyna: bool, params: tuple[str, ...]) -> None:
     """Convert a deck between the .k and YAML syntaxes (by file suffix)."""
-    from . import api
+    from .. import api
 
     api.convert(src, dst, lsdyna=lsdyna, params=_params(params))
     click.echo(f"wrote {dst}", err=True)
@@ -44,10 +42,10 @@ def cards_cmd(keyword: str | None, markdown: bool) -> None:
     """Show the card schema: every keyword, or one keyword's cards with defaults and docs."""
     from rich.table import Table
 
-    from . import cards
-    from .deck import REGISTRY
-    from .deck.kfile import unknown_keyword
-    from .errors import Where
+    from .. import cards
+    from ..deck import REGISTRY
+    from ..deck.kfile import unknown_keyword
+    from ..errors import Where
 
     if markdown:
         click.echo(cards.markdown(), nl=False)
@@ -86,7 +84,7 @@ def check_cmd(deck: str, as_json: bool, sets, params, lenient: bool) -> None:
     """Build the model a deck describes and report it: parts, counts, mass, h0, time step, history points."""
     import json
 
-    from . import api
+    from .. import api
 
     rep = api.check(deck, list(sets), _params(params), lenient)
     if as_json:
@@ -139,9 +137,9 @@ def _print_check(rep: dict) -> None:
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 def run_cmd(deck, outdir, sets, params, endtim, threads, no_fields, overwrite, restart, lenient, quiet):
     """Run a deck to its termination time; writes LS-DYNA-style histories, fields and run.json."""
-    from . import api
-    from .errors import DeckError, Where
-    from .solver.loop import STOP_EXIT
+    from .. import api
+    from ..errors import DeckError, Where
+    from ..solver.loop import STOP_EXIT
 
     if restart:
         raise DeckError("--restart is not implemented yet", Where("--restart"),
@@ -218,7 +216,7 @@ def compare_cmd(runs, ref, paper, fmt, quantities):
     """Error table of runs against a reference, in the shape of the seed paper's Tables 1-2."""
     import json
 
-    from .post import compare as C
+    from ..post import compare as C
 
     table = C.compare(list(runs), ref, list(quantities) or None, paper)
     if fmt == "json":
@@ -244,11 +242,11 @@ def compare_cmd(runs, ref, paper, fmt, quantities):
 @click.option("--case", "cases", multiple=True, help="Run only these cases (taylor_bar_4k, _32k, _256k).")
 def bench_cmd(quick: bool, cases) -> None:
     """Throughput, scaling and start-up of the solver, printed as one JSON list on stdout."""
-    from . import bench
+    from .. import bench
 
     unknown = [c for c in cases if c not in bench.CASES]
     if unknown:
-        from .errors import DeckError, Where
+        from ..errors import DeckError, Where
 
         raise DeckError(f"unknown bench case {unknown[0]}", Where("--case"), expected=", ".join(bench.CASES))
     click.echo(bench.main(quick, list(cases) or None))
@@ -260,27 +258,17 @@ def bench_cmd(quick: bool, cases) -> None:
 @click.option("--store", "store_refs", is_flag=True, help="Store each run's metrics in validation/references/.")
 def validate_cmd(cases, reuse: bool, store_refs: bool) -> None:
     """Run validation cases (default: all of validation/cases/) and write validation/report.md."""
-    from . import validate
+    from .. import validate
 
     validate.validate(list(cases) or None, reuse=reuse, store_refs=store_refs,
                       log=lambda m: click.echo(m, err=True))
     click.echo(f"wrote {validate.REPORT}", err=True)
 
 
-def console_out():
-    """A rich console on stdout: the terminal's width, or 160 columns when piped."""
-    import shutil
-
-    from rich.console import Console
-
-    width = shutil.get_terminal_size((160, 24)).columns if sys.stdout.isatty() else 160
-    return Console(width=width, soft_wrap=False)
-
-
 def _params(items: tuple[str, ...]) -> dict:
     """--param NAME=V pairs (typed like YAML parameters: integer, real or text)."""
-    from .deck.yamlfile import _infer
-    from .errors import DeckError, Where
+    from ..deck.yamlfile import _infer
+    from ..errors import DeckError, Where
 
     out = {}
     for it in items:
@@ -291,9 +279,7 @@ def _params(items: tuple[str, ...]) -> dict:
     return out
 
 
-from .cli_kernels import kernels as _kernels_cmd  # noqa: E402
-
-cli.add_command(_kernels_cmd)
+cli.add_command(kernels_cmd)
 
 
 def main(argv: list[str] | None = None) -> int:
