@@ -42,8 +42,7 @@ def cards_cmd(keyword: str | None, markdown: bool) -> None:
     """Show the card schema: every keyword, or one keyword's cards with defaults and docs."""
     from rich.table import Table
 
-    from .. import cards
-    from ..deck import REGISTRY
+    from ..deck import REGISTRY, cards
     from ..deck.kfile import unknown_keyword
     from ..errors import Where
 
@@ -242,7 +241,7 @@ def compare_cmd(runs, ref, paper, fmt, quantities):
 @click.option("--case", "cases", multiple=True, help="Run only these cases (taylor_bar_4k, _32k, _256k).")
 def bench_cmd(quick: bool, cases) -> None:
     """Throughput, scaling and start-up of the solver, printed as one JSON list on stdout."""
-    from .. import bench
+    from ..study import bench
 
     unknown = [c for c in cases if c not in bench.CASES]
     if unknown:
@@ -258,7 +257,7 @@ def bench_cmd(quick: bool, cases) -> None:
 @click.option("--store", "store_refs", is_flag=True, help="Store each run's metrics in validation/references/.")
 def validate_cmd(cases, reuse: bool, store_refs: bool) -> None:
     """Run validation cases (default: all of validation/cases/) and write validation/report.md."""
-    from .. import validate
+    from ..study import validate
 
     validate.validate(list(cases) or None, reuse=reuse, store_refs=store_refs,
                       log=lambda m: click.echo(m, err=True))

@@ -4,7 +4,7 @@ from pathlib import Path
 
 from click.testing import CliRunner
 
-from sphrun import cards
+from sphrun.deck import cards
 from sphrun.cli import cli
 
 ROOT = Path(__file__).parent.parent.parent

@@ -4,7 +4,7 @@ from pathlib import Path
 
 import pytest
 
-from sphrun import validate as V
+from sphrun.study import validate as V
 
 ROOT = Path(__file__).resolve().parents[2]
 

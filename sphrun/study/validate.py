@@ -24,12 +24,12 @@ from pathlib import Path
 
 import yaml
 
-from . import __version__
-from .errors import DeckError, Where
-from .post import compare as C
-from .post import metrics
+from .. import __version__
+from ..errors import DeckError, Where
+from ..post import compare as C
+from ..post import metrics
 
-ROOT = Path(__file__).resolve().parents[1]
+ROOT = Path(__file__).resolve().parents[2]
 CASES = ROOT / "validation" / "cases"
 RUNS = ROOT / "validation" / "runs"
 REFS = ROOT / "validation" / "references"
@@ -87,7 +87,7 @@ def _deck_label(spec: dict) -> str:
 
 
 def run_case(case: dict, runs_dir: Path = RUNS, reuse: bool = False, log=print) -> dict[str, Path]:
-    from . import api
+    from .. import api
 
     out = {}
     for name, spec in case["runs"].items():

@@ -2,8 +2,7 @@
 
 from __future__ import annotations
 
-from .deck import REGISTRY
-from .deck.schema import Card, Keyword
+from .schema import REGISTRY, Card, Keyword
 
 
 def _default_text(f) -> str:

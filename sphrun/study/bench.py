@@ -25,7 +25,7 @@ import tempfile
 import time
 from pathlib import Path
 
-DECK = Path(__file__).resolve().parents[1] / "decks" / "taylor_bar.yaml"
+DECK = Path(__file__).resolve().parents[2] / "decks" / "taylor_bar.yaml"
 
 CASES = {
     "taylor_bar_4k": [],
@@ -81,8 +81,8 @@ def run_case(name: str, sets: list[str], cycles: int) -> dict:
     import numba
     import numpy as np
 
-    from . import api
-    from .solver.loop import SPHRun
+    from .. import api
+    from ..solver.loop import SPHRun
 
     model = api.build(DECK, sets + [f"CONTROL_TERMINATION.ENDCYC={cycles}"])[1]
     run = SPHRun(model)
@@ -107,9 +107,9 @@ def profile_case(sets: list[str], cycles: int) -> dict:
 
     import numpy as np
 
-    from . import api, materials
-    from .output import Writers
-    from .solver import loop
+    from .. import api, materials
+    from ..output import Writers
+    from ..solver import loop
 
     model = api.build(DECK, sets + [f"CONTROL_TERMINATION.ENDCYC={cycles}"])[1]
     acc: dict[str, float] = {}
