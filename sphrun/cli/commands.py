@@ -43,7 +43,7 @@ def cards_cmd(keyword: str | None, markdown: bool) -> None:
     from rich.table import Table
 
     from ..deck import REGISTRY, cards
-    from ..deck.kfile import unknown_keyword
+    from ..deck.reader import unknown_keyword
     from ..errors import Where
 
     if markdown:

@@ -11,10 +11,11 @@ from pathlib import Path
 from . import keywords  # noqa: F401  (fills the registry)
 from ..errors import DeckError, Where
 from .deck import Deck, Entry
-from .kfile import K_SUFFIXES, dumps_k, read_k, write_k
+from .kfile import dumps_k, read_k, write_k
+from .reader import K_SUFFIXES, YAML_SUFFIXES
 from .schema import REGISTRY
 from .values import Params
-from .yamlfile import YAML_SUFFIXES, dumps_yaml, read_yaml, write_yaml
+from .yamlfile import dumps_yaml, read_yaml, write_yaml
 
 __all__ = ["Deck", "Entry", "REGISTRY", "load_deck", "save_deck", "dumps_k", "dumps_yaml", "syntax_of"]
 

@@ -28,13 +28,13 @@ import os
 from pathlib import Path
 
 from ..errors import DeckError, Where
-from .deck import Deck, Entry, check_unique_ids, mark_origin
+from .deck import Deck, Entry, mark_origin
 from .entries import default_card, fill_card, fill_row, parse_parameter, resolve_include
-from .keywords.noeffect import UNSUPPORTED_PREFIXES
+from .reader import (YAML_SUFFIXES, check_include_cycle, finish, read_include, read_text,
+                     register_include_reader, type_letter, unknown_keyword)
 from .schema import REGISTRY, Card, Keyword
 from .values import Params, format_value
 
-K_SUFFIXES = (".k", ".key", ".dyn")
 _STRUCTURAL = {"KEYWORD", "END", "TITLE", "INCLUDE", "PARAMETER"}
 
 
@@ -43,24 +43,6 @@ class _Line:
 
     def __init__(self, no: int, text: str):
         self.no, self.text = no, text
-
-
-def read_text(path: Path, where: Where | None = None) -> str:
-    """Read a deck file as text (UTF-8, or Latin-1 as LS-DYNA decks often are)."""
-    try:
-        data = path.read_bytes()
-    except FileNotFoundError:
-        raise DeckError(f"file not found: {path}", where or Where(str(path))) from None
-    except IsADirectoryError:
-        raise DeckError(f"is a directory, not a deck file: {path}", where or Where(str(path))) from None
-    except OSError as exc:
-        raise DeckError(f"cannot read {path}: {exc.strerror}", where or Where(str(path))) from None
-    if b"\x00" in data:
-        raise DeckError(f"{path} is not a text file", where or Where(str(path)))
-    try:
-        return data.decode("utf-8")
-    except UnicodeDecodeError:
-        return data.decode("latin-1")
 
 
 def read_k(path: str | os.PathLike, params: Params | None = None) -> Deck:
@@ -85,45 +67,6 @@ def read_k_string(text: str, name: str = "<string>", params: Params | None = Non
     return deck
 
 
-def finish(deck: Deck, params: Params, types: dict[str, str]) -> None:
-    """Checks common to every deck after reading: not empty, unique ids; record parameters."""
-    if not deck.entries:
-        raise DeckError("the deck is empty: it defines no keyword entries", Where(deck.source),
-                        expected="at least one keyword such as *PART, *NODE or *CONTROL_TERMINATION")
-    check_unique_ids(deck)
-    deck.parameters = params.as_dict()
-    deck.parameter_types = {n: types.get(n.lower(), _type_letter(v)) for n, v in deck.parameters.items()}
-
-
-def _type_letter(v) -> str:
-    return "I" if isinstance(v, int) else "R" if isinstance(v, float) else "C"
-
-
-def unknown_keyword(name: str, where: Where) -> DeckError:
-    """Error for a keyword the schema does not have: a likely typo, or known but unsupported."""
-    base = name.upper()
-    ranked = sorted(REGISTRY.keywords, key=lambda k: _distance(k, base))
-    if _distance(ranked[0], base) <= max(2, len(base) // 8):
-        return DeckError(f"unknown keyword *{base}", where, base,
-                         expected=f"*{ranked[0]}? (see 'sphrun cards' for every keyword)")
-    if any(base.startswith(p) for p in UNSUPPORTED_PREFIXES + ("PARAMETER_", "INCLUDE_")):
-        return DeckError(f"*{base} is an LS-DYNA keyword sphrun does not support", where, base,
-                         expected="a keyword listed by 'sphrun cards'")
-    return DeckError(f"unknown keyword *{base}", where, base,
-                     expected="a keyword listed by 'sphrun cards' (closest: " + ", ".join(ranked[:3]) + ")")
-
-
-def _distance(a: str, b: str) -> int:
-    """Levenshtein distance (short strings), for 'did you mean' hints."""
-    prev = list(range(len(b) + 1))
-    for i, ca in enumerate(a, 1):
-        cur = [i]
-        for j, cb in enumerate(b, 1):
-            cur.append(min(prev[j] + 1, cur[j - 1] + 1, prev[j - 1] + (ca != cb)))
-        prev = cur
-    return prev[-1]
-
-
 class _Reader:
     def __init__(self, deck: Deck, params: Params):
         self.deck, self.params = deck, params
@@ -132,19 +75,16 @@ class _Reader:
 
     # -- files -------------------------------------------------------------------------------
     def read_file(self, path: Path, stack: tuple, where: Where | None, top: bool) -> None:
-        rp = path.resolve()
-        if rp in stack:
-            chain = " -> ".join(str(p) for p in stack + (rp,))
-            raise DeckError(f"*INCLUDE cycle: {chain}", where or Where(str(path)), "INCLUDE", "FILENAME",
-                            expected="include files that do not include themselves")
-        if path.suffix.lower() in (".yaml", ".yml") and not top:
-            from .yamlfile import read_yaml_into
-
-            read_yaml_into(self.deck, path, self.params, stack + (rp,), where)
+        if path.suffix.lower() in YAML_SUFFIXES and not top:
+            read_include(self.deck, path, self.params, stack, where)
             return
+        self.read_checked(path, stack + (check_include_cycle(path, stack, where),), where, top)
+
+    def read_checked(self, path: Path, stack: tuple, where: Where | None, top: bool) -> None:
+        """Read a keyword file whose include cycle check is done (``stack`` ends with it)."""
         text = read_text(path, where)
         self.deck.files.append(str(path))
-        self.read_lines(text, path, stack + (rp,), top)
+        self.read_lines(text, path, stack, top)
 
     def read_lines(self, text: str, path: Path, stack: tuple, top: bool) -> None:
         fname = str(path)
@@ -438,7 +378,7 @@ def dumps_k(deck: Deck, headers: bool = True, out_dir: str | os.PathLike | None 
     if deck.parameters:
         out.append("*PARAMETER")
         for name, v in deck.parameters.items():
-            t = deck.parameter_types.get(name, _type_letter(v))
+            t = deck.parameter_types.get(name, type_letter(v))
             from .schema import Field
 
             vs = format_value(Field("V", "F" if t == "R" else "I" if t == "I" else "A"), v, 10)
@@ -470,3 +410,10 @@ def write_k(deck: Deck, path: str | os.PathLike | io.TextIOBase, headers: bool =
     from ..fileio import atomic_write_text
 
     atomic_write_text(Path(path), text)
+
+
+def _read_k_include(deck: Deck, path: Path, params: Params, stack: tuple, where: Where | None) -> None:
+    _Reader(deck, params).read_checked(path, stack, where, top=False)
+
+
+register_include_reader("k", _read_k_include)

@@ -29,11 +29,10 @@ import yaml
 from ..errors import DeckError, Where
 from .deck import Deck, Entry, mark_origin
 from .entries import default_card, fill_card, fill_row, resolve_include
-from .kfile import finish, read_text, unknown_keyword
+from .reader import finish, read_include, read_text, register_include_reader, unknown_keyword
 from .schema import REGISTRY, Card, Keyword
 from .values import Params, parse_int, parse_real
 
-YAML_SUFFIXES = (".yaml", ".yml")
 _PLAIN_TAGS = {"tag:yaml.org,2002:" + t for t in
                ("str", "int", "float", "bool", "null", "seq", "map", "timestamp", "binary")} | {"!"}
 
@@ -160,7 +159,7 @@ def _read_text_into(deck: Deck, text: str, path: Path, params: Params, stack: tu
                     raise DeckError("empty include file name", w, "INCLUDE", "FILENAME")
                 target = resolve_include(fn, path, w)
                 first = len(deck.entries)
-                _include(deck, target, params, stack, w)
+                read_include(deck, target, params, stack, w)
                 mark_origin(deck, first, str(fn), str(target.resolve()), top=len(stack) <= 1)
         elif ku in ("KEYWORD", "END"):
             raise DeckError(f"*{ku} has no meaning in a YAML deck", ctx.where(kn), ku,
@@ -172,21 +171,6 @@ def _read_text_into(deck: Deck, text: str, path: Path, params: Params, stack: tu
             kw, options = r
             for e in _entries(kw, options, vn, ctx, params, ctx.where(kn)):
                 deck.entries.append(e)
-
-
-def _include(deck: Deck, target: Path, params: Params, stack: tuple, w: Where) -> None:
-    rp = target.resolve()
-    if rp in stack:
-        chain = " -> ".join(str(p) for p in stack + (rp,))
-        raise DeckError(f"*INCLUDE cycle: {chain}", w, "INCLUDE", "FILENAME",
-                        expected="include files that do not include themselves")
-    if target.suffix.lower() in YAML_SUFFIXES:
-        read_yaml_into(deck, target, params, stack + (rp,), w)
-    else:
-        from .kfile import _Reader
-
-        r = _Reader(deck, params)
-        r.read_file(target, stack, w, top=False)
 
 
 def _infer(raw: str | None) -> tuple[Any, str]:
@@ -400,3 +384,6 @@ def write_yaml(deck: Deck, path: str | os.PathLike) -> None:
     from ..fileio import atomic_write_text
 
     atomic_write_text(Path(path), "# written by sphrun\n" + dumps_yaml(deck, Path(path).parent))
+
+
+register_include_reader("yaml", read_yaml_into)
