@@ -171,9 +171,9 @@ def clumping(x: np.ndarray, spacing: np.ndarray, select: np.ndarray | None = Non
     """Nearest-neighbour statistics r_i = d_i / spacing_i of the particles ``select`` (default all).
 
     ``x`` (N, 3) positions, ``spacing`` (N,) initial spacings; d_i is the distance from particle i to
-    its nearest other particle among all N (:func:`sphrun.sph.smoothing.nearest_distance`).
+    its nearest other particle among all N (:func:`sphrun.geometry.nearest_distance`).
     """
-    from ..sph.smoothing import nearest_distance
+    from ..geometry import nearest_distance
 
     x = np.asarray(x, dtype=float)
     r = nearest_distance(x) / np.asarray(spacing, dtype=float)

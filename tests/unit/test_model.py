@@ -12,8 +12,8 @@ from sphrun.cli import cli
 from sphrun.deck import load_deck, save_deck
 from sphrun.deck.yamlfile import read_yaml_string
 from sphrun.errors import DeckError, ModelError
+from sphrun.geometry import nearest_distance, nearest_distance_brute
 from sphrun.model.build import build_model
-from sphrun.sph.smoothing import nearest_distance, nearest_distance_brute
 
 from pathlib import Path
 
