@@ -21,7 +21,7 @@ K_SUFFIXES = (".k", ".key", ".dyn")
 YAML_SUFFIXES = (".yaml", ".yml")
 
 # read_into(deck, path, params, stack, where): read one included file; stack ends with its resolved path
-IncludeReader = Callable[[Deck, Path, Params, tuple, "Where | None"], None]
+IncludeReader = Callable[[Deck, Path, Params, tuple, Where | None], None]
 _INCLUDE_READERS: dict[str, IncludeReader] = {}  # syntax ("k" or "yaml") -> its reader
 
 
