@@ -25,7 +25,7 @@ import tempfile
 import time
 from pathlib import Path
 
-DECK = Path(__file__).resolve().parents[1] / "decks" / "taylor_bar.yaml"
+DECK = Path(__file__).resolve().parents[2] / "decks" / "taylor_bar.yaml"
 
 CASES = {
     "taylor_bar_4k": [],
@@ -84,8 +84,8 @@ def run_case(name: str, sets: list[str], cycles: int) -> dict:
     import numba
     import numpy as np
 
-    from . import api
-    from .solver.integrator import Integrator
+    from .. import api
+    from ..solver.integrator import Integrator
 
     model = api.build(DECK, sets + [f"CONTROL_TERMINATION.ENDCYC={cycles}"])[1]
     run = Integrator(model)
@@ -109,10 +109,10 @@ def profile_case(sets: list[str], cycles: int) -> dict:
     step, sums, start-up)."""
     import numpy as np
 
-    from . import api
-    from .output import Writers
-    from .solver.body import StageTimer
-    from .solver.integrator import Integrator
+    from .. import api
+    from ..output import Writers
+    from ..solver.body import StageTimer
+    from ..solver.integrator import Integrator
 
     model = api.build(DECK, sets + [f"CONTROL_TERMINATION.ENDCYC={cycles}"])[1]
     timer = StageTimer()
