@@ -24,8 +24,11 @@ a FORM is nothing but three switches, resolved once from the FORM number:
                  :data:`COND_MAX`, :data:`MIN_NEIGHBOURS`.
 
 FORM 4 ("tensor formulation") is refused with an explanation (:data:`REFUSED`); FORM 7/8 (total
-Lagrangian) belong to a later issue. Everything here is plain Python: the solver reads the
-booleans and passes them to the jitted loops.
+Lagrangian) belong to a later issue (:data:`LATER`); FORM 9, 10, 12, 13, 15, 16 are out of sphrun's
+scope (:data:`OUT_OF_SCOPE`). :func:`spec` is the one place that decides: the model builder calls it
+once and stores the result as ``Model.formulation`` (refusals become a ModelError at CONTROL_SPH FORM,
+exit code 2, so ``sphrun check`` and ``sphrun run`` agree). Everything here is plain Python: the
+solver reads the booleans and passes them to the jitted loops.
 """
 
 from __future__ import annotations
@@ -90,13 +93,19 @@ REFUSED = {
         "(docs/formulations.md)"),
 }
 
-_LATER = {7: "total Lagrangian formulation", 8: "total Lagrangian formulation with renormalisation"}
+LATER = {7: "total Lagrangian formulation", 8: "total Lagrangian formulation with renormalisation"}
+OUT_OF_SCOPE = {9: "adaptive SPH (ASPH)", 10: "renormalised ASPH", 12: "moving-least-squares (MPP only)",
+                13: "implicit incompressible (MPP only)", 15: "enhanced fluid", 16: "enhanced fluid renormalised"}
+
+#: the FORMs that run, and the words of a refusal's "expected"
+RUNNING = tuple(SPECS)
+EXPECTED = "FORM " + ", ".join(str(f) for f in RUNNING[:-1]) + f" or {RUNNING[-1]}"
 
 # Words of ``sphrun check`` for every FORM sphrun knows (model/build.py FORM_NAMES).
 FORM_NAMES = {n: s.describe() for n, s in SPECS.items()}
 FORM_NAMES[4] = ("tensor formulation -- not supported: LS-DYNA does not publish the algorithm and no result "
                  "could verify one (docs/formulations.md)")
-FORM_NAMES.update({n: f"{t} (not implemented in this version)" for n, t in _LATER.items()})
+FORM_NAMES.update({n: f"{t} (not implemented in this version)" for n, t in LATER.items()})
 
 # SECTION_SPH SPHKERN remarks of the LS-DYNA keyword reference (lsdyna-keywords.md §4): the FORMs
 # each LS-DYNA kernel may be used with. Other combinations are warned about and run.
@@ -110,9 +119,12 @@ def spec(form: int) -> FormSpec:
         return SPECS[form]
     if form in REFUSED:
         raise ValueError(REFUSED[form])
-    if form in _LATER:
-        raise ValueError(f"CONTROL_SPH FORM {form} ({_LATER[form]}) is not implemented yet; FORM 0, 1, 2, 3, 5 "
+    if form in LATER:
+        raise ValueError(f"CONTROL_SPH FORM {form} ({LATER[form]}) is not implemented yet; FORM 0, 1, 2, 3, 5 "
                          "and 6 run in this version")
+    if form in OUT_OF_SCOPE:
+        raise ValueError(f"FORM {form} ({OUT_OF_SCOPE[form]}) is out of sphrun's scope; FORM 0, 1, 2, 3, 5 and 6 "
+                         "run in this version")
     raise ValueError(f"CONTROL_SPH FORM {form} is not supported; FORM 0, 1, 2, 3, 5 and 6 run in this version")
 
 
