@@ -55,7 +55,7 @@ def check(path: str | os.PathLike, sets: list[str] | None = None, params: dict |
              "geometry_volume": p.geometry_volume,
              "geometry_mass": p.geometry_volume * p.material.rho if p.geometry_volume else None,
              "material": {"mid": p.material.mid, "type": p.material.name, "rho": p.material.rho,
-                          "sound_speed": p.material.sound_speed, "params": _plain(p.material.params)},
+                          "sound_speed": p.material.sound_speed, "params": p.material.named_props()},
              "eos": None if p.eos is None else {"eosid": p.eos.eosid, "type": EOS_NAMES[p.eos.kind]}}
         if p.kind == SPH:
             d["kernel"] = kernel_name(p.section.kernel)
@@ -83,10 +83,6 @@ def check(path: str | os.PathLike, sets: list[str] | None = None, params: dict |
         "interpretations": model.interpretations,
         "files": deck.files,
     }
-
-
-def _plain(d: dict) -> dict:
-    return {k: v for k, v in d.items() if v is not None and k != "TITLE"}
 
 
 def deck_digest(files: list[str]) -> str:

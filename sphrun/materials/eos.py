@@ -42,14 +42,34 @@ and, since p is linear in E, solves p_(n+1) = A + B E_(n+1) exactly: p_(n+1) = (
 (LS-DYNA's time-centred energy/pressure update for EOS materials). The artificial-viscosity heating
 the solver adds to e in the same step enters E one step later. If 1 + Bc ≤ 0 (only for absurd steps),
 the explicit p = A + B (E0 + ρ0 e_n) is used.
+
+Wave speed of the EOS materials (:func:`sound_speeds`): c² = max(dp/dρ|_s, K/ρ) + 4G/(3ρ), K the
+ambient EOS bulk modulus (slot ``P_K``; :func:`ambient_bulk_modulus`). Choice: the larger of the two
+stiffnesses, so the step never exceeds the ambient-stiffness estimate (e.g. in expansion or at a
+pressure cutoff).
+
+Translation (:func:`pack_eos`, used by the EOS materials' ``resolve``): the EOS card's values fill the
+EOS block of the property vector; V0 ≠ 1 (an initially compressed or expanded state) and the
+Gruneisen energy-deposition curve LCID are refused there, naming the field.
 """
 
 from __future__ import annotations
 
-from numba import njit
+import math
 
-from .layout import (EOS_GRUNEISEN, EOS_LINEAR_POLYNOMIAL, P_EOS_C0, P_EOS_C1, P_EOS_C2, P_EOS_C3, P_EOS_C4,
-                     P_EOS_C5, P_EOS_C6, P_EOS_TYPE, P_GR_A, P_GR_C, P_GR_GAMMA0, P_GR_S1, P_GR_S2, P_GR_S3)
+import numpy as np
+from numba import njit, prange
+
+from .base import MaterialInputError, MaterialModel, Resolved, value
+from .layout import (EOS_GRUNEISEN, EOS_LINEAR_POLYNOMIAL, EOS_NONE, EOS_PROPERTY_NAMES, P_EOS_C0, P_EOS_C1,
+                     P_EOS_C2, P_EOS_C3, P_EOS_C4, P_EOS_C5, P_EOS_C6, P_EOS_E0, P_EOS_TYPE, P_EOS_V0, P_G, P_GR_A,
+                     P_GR_C, P_GR_GAMMA0, P_GR_S1, P_GR_S2, P_GR_S3, P_K, NPROP)
+
+#: EOS keywords (deck/keywords/eos.py) and their LS-DYNA EOS numbers; the types the EOS materials accept.
+EOS_KEYWORDS = {"EOS_LINEAR_POLYNOMIAL": EOS_LINEAR_POLYNOMIAL, "EOS_GRUNEISEN": EOS_GRUNEISEN}
+EOS_TYPES = frozenset(EOS_KEYWORDS.values())
+EOS_NAMES = {EOS_NONE: "none", EOS_LINEAR_POLYNOMIAL: "linear polynomial (EOS_001)",
+             EOS_GRUNEISEN: "Gruneisen (EOS_004)"}
 
 
 @njit(cache=True)
@@ -134,3 +154,107 @@ def ambient_bulk_modulus(kind: int, params: dict, rho0: float) -> float:
         return rho0 * v("C") ** 2 + (v("A") + v("GAMMA0") ** 2) * e0
     raise ValueError(f"unknown EOS type {kind}")
 
+
+@njit(cache=True, parallel=True)
+def sound_speeds(props, rho, rho0, e, p, c, start, stop):
+    """c[i], ``start <= i < stop``, of an EOS material at the state (ρ, E = E0 + ρ0 e, p) (module docstring)."""
+    K = props[P_K]
+    G = props[P_G]
+    e0 = props[P_EOS_E0]
+    for i in prange(start, stop):
+        r = rho[i]
+        k = isentropic_dpdrho(props, r, rho0[i], e0 + rho0[i] * e[i], p[i])
+        amb = K / r
+        c[i] = math.sqrt((k if k > amb else amb) + 4.0 * G / (3.0 * r))
+
+
+def pack_eos(props, eos, material: str) -> None:
+    """Fill the EOS block of ``props`` from the part's EOS (``eosid``, ``kind``, ``params``), validating it.
+
+    ``material`` (the keyword, e.g. "MAT_NULL") words the error when the part has no EOS.
+    """
+    if eos is None:
+        raise MaterialInputError(f"{material} needs an equation of state (EOSID on *PART)", "EOSID", on="part",
+                                 expected="EOSID of an *EOS_ keyword")
+    if eos.kind not in EOS_TYPES:
+        raise MaterialInputError(f"{material}: EOS type {eos.kind} is not implemented "
+                                 "(EOS_LINEAR_POLYNOMIAL and EOS_GRUNEISEN are)", "EOSID", on="part")
+    ep = eos.params or {}
+    props[P_EOS_TYPE] = float(eos.kind)
+    props[P_EOS_E0] = value(ep, "E0")
+    v0 = value(ep, "V0", 1.0)
+    if v0 not in (0.0, 1.0):
+        raise MaterialInputError(f"EOS {eos.eosid}: V0 = {v0:g} (an initially compressed/expanded state) "
+                                 "is not implemented; only V0 = 1", "V0", on="eos", expected="V0 = 1 (or blank)")
+    props[P_EOS_V0] = 1.0
+    if eos.kind == EOS_LINEAR_POLYNOMIAL:
+        for k in range(7):
+            props[P_EOS_C0 + k] = value(ep, f"C{k}")
+    else:
+        C = value(ep, "C")
+        if not C > 0.0:
+            raise MaterialInputError(f"EOS {eos.eosid}: the bulk sound speed C must be > 0", "C", on="eos",
+                                     expected="C > 0")
+        if int(value(ep, "LCID")) != 0:
+            raise MaterialInputError(f"EOS {eos.eosid}: the energy-deposition curve LCID is not implemented",
+                                     "LCID", on="eos", expected="LCID = 0 (or --lenient to ignore it)", ignore_as=0)
+        props[P_GR_C] = C
+        props[P_GR_S1] = value(ep, "S1")
+        props[P_GR_S2] = value(ep, "S2")
+        props[P_GR_S3] = value(ep, "S3")
+        props[P_GR_GAMMA0] = value(ep, "GAMMA0")
+        props[P_GR_A] = value(ep, "A")
+
+
+class EosMaterialModel(MaterialModel):
+    """Shared part of the materials whose pressure comes from the part's EOS (MAT_009, MAT_015).
+
+    Subclasses implement :meth:`shear_modulus` and :meth:`pack_material` (the common slots and their
+    material block, validating the card); the EOS block is :func:`pack_eos`'s.
+    """
+
+    uses_eos = True
+
+    def shear_modulus(self, params) -> float:
+        raise NotImplementedError
+
+    def pack_material(self, props, params, rho: float, shear_modulus: float, bulk_modulus: float) -> None:
+        raise NotImplementedError
+
+    def resolve(self, params, eos=None) -> Resolved:
+        """RO, G of the card; K the EOS's ambient bulk modulus (:func:`ambient_bulk_modulus`)."""
+        props = np.zeros(NPROP, dtype=np.float64)
+        pack_eos(props, eos, self.keyword)
+        rho = params["RO"]
+        K = ambient_bulk_modulus(eos.kind, eos.params or {}, rho)
+        if not K > 0:
+            raise MaterialInputError(f"the EOS of this part has no positive ambient bulk modulus (K = {K:g})",
+                                     "EOSID", on="part")
+        G = self.shear_modulus(params)
+        self.pack_material(props, params, rho, G, K)
+        return Resolved(rho, G, K, props, self.notes(params, eos))
+
+    def pack(self, params, eos, rho, shear_modulus, bulk_modulus) -> np.ndarray:
+        props = np.zeros(NPROP, dtype=np.float64)
+        pack_eos(props, eos, self.keyword)
+        self.pack_material(props, params, rho, shear_modulus, bulk_modulus)
+        return props
+
+    def describe(self, props) -> dict[str, float]:
+        """The material's values by name, then the EOS's as ``EOS.<name>`` (JC and Gruneisen both have A, C)."""
+        out = super().describe(props)
+        for i, name in sorted(EOS_PROPERTY_NAMES.get(int(props[P_EOS_TYPE]), {}).items()):
+            out[f"EOS.{name}"] = float(props[i])
+        return out
+
+    def check_state(self, props, rho, rho0, e, temp, damage) -> None:
+        """The arrays and the packed EOS the update needs (ValueError otherwise)."""
+        if rho is None or rho0 is None or e is None or temp is None or damage is None:
+            raise ValueError(f"sphrun.materials: {self.keyword} update: MAT_NULL/MAT_JOHNSON_COOK need rho, rho0, "
+                             "e, temp, damage")
+        if props[P_EOS_TYPE] not in EOS_TYPES:
+            raise ValueError(f"sphrun.materials: {self.keyword}: props carry no equation of state "
+                             "(pack the material with its EOS)")
+
+    def sound_speeds(self, props, rho, rho0, e, p, c, start, stop) -> None:
+        sound_speeds(props, rho, rho0, e, p, c, start, stop)

@@ -1,4 +1,4 @@
-r"""*MAT_JOHNSON_COOK (MAT_015): the point routine :func:`point`.
+r"""*MAT_JOHNSON_COOK (MAT_015): the model :data:`MODEL` and its point routine :func:`point`.
 
 Sources: G.R. Johnson & W.H. Cook, 7th Int. Symp. Ballistics (1983) (flow stress) and Eng. Fract.
 Mech. 21 (1985) 31–48 (fracture); LS-DYNA keyword manual ``*MAT_JOHNSON_COOK`` (sph-theory §11,
@@ -81,19 +81,27 @@ return with the step's p (after the SPALL = 1 cutoff); ε̇* and T* as in the fl
 When D ≥ 1 the point fails: ``failed[i]`` = True, deviator zeroed, no tension afterwards (as after
 spall). D stops growing; ε̄ᵖ is frozen. EROD is recorded only: element erosion has no SPH analogue
 here, deactivation of failed particles is ``*CONTROL_SPH`` IEROD's job (the solver's).
+
+Model (:class:`JohnsonCook`)
+----------------------------
+Translation: G from the card, K the EOS's ambient bulk modulus, the constants above packed into the
+material block (refusals: RATEOP ≠ 0, DMODEL ≠ 0, A < 0, B, N or C < 0, VP ∉ {0, 1}, SPALL ∉ {0, 1, 2, 3},
+PC > 0; with CP > 0 also TM ≤ TR and M ≤ 0). State: the temperature ``temp`` (initially TR) and the JC
+damage ``damage`` (initially 0). Wave speed: the EOS materials' (:func:`sphrun.materials.eos.sound_speeds`).
 """
 
 from __future__ import annotations
 
 import math
 
-from numba import njit
+from numba import njit, prange
 
 from ._tensor import _zero, add_strain, jaumann_rotate, max_principal_deviator, rate_parts, von_mises6
-from .eos import implicit_pressure
-from .layout import (P_EOS_E0, P_G, P_JC_A, P_JC_B, P_JC_C, P_JC_CHI, P_JC_CP, P_JC_D1, P_JC_D2, P_JC_D3,
-                     P_JC_D4, P_JC_D5, P_JC_EFMIN, P_JC_EPSO, P_JC_FRACTURE, P_JC_M, P_JC_N, P_JC_SPALL, P_JC_TM,
-                     P_JC_TR, P_PC, P_VP)
+from .base import COMMON_PROPERTY_NAMES, MaterialInputError, StateField, fill_common, value
+from .eos import EosMaterialModel, implicit_pressure
+from .layout import (JC_PROPERTY_NAMES, MAT_JOHNSON_COOK, P_EOS_E0, P_G, P_JC_A, P_JC_B, P_JC_C, P_JC_CHI, P_JC_CP,
+                     P_JC_D1, P_JC_D2, P_JC_D3, P_JC_D4, P_JC_D5, P_JC_EFMIN, P_JC_EPSO, P_JC_EROD, P_JC_FRACTURE,
+                     P_JC_IT, P_JC_M, P_JC_N, P_JC_SPALL, P_JC_TM, P_JC_TR, P_PC, P_VP, TAYLOR_QUINNEY)
 
 _MAXIT = 200
 _RTOL = 1.0e-14
@@ -311,3 +319,111 @@ def point(props, dt, L, s, p, epsp, eps, yield_stress, failed, rho, rho0, e, tem
         if pn < 0.0:
             pn = 0.0
     p[i] = pn
+
+
+@njit(cache=True, parallel=True)
+def update_points(props, dt, L, s, p, epsp, eps, yield_stress, failed, rho, rho0, e, temp, damage, start, stop):
+    """:func:`point` for ``start <= i < stop``."""
+    for i in prange(start, stop):
+        point(props, dt, L, s, p, epsp, eps, yield_stress, failed, rho, rho0, e, temp, damage, i)
+
+
+_RATE_LAWS = {1.0: "Huh-Kang", 2.0: "Allen-Rule-Jones", 3.0: "Cowper-Symonds", 4.0: "nonlinear rate coefficient",
+              5.0: "Couque"}
+
+
+class JohnsonCook(EosMaterialModel):
+    kind = MAT_JOHNSON_COOK
+    keyword = "MAT_JOHNSON_COOK"
+    label = "Johnson-Cook (MAT_015)"
+    state_fields = (StateField("temp", (), "temperature (adiabatic heating when CP > 0)"),
+                    StateField("damage", (), "Johnson-Cook damage D (fracture at D >= 1)"))
+    property_names = {**COMMON_PROPERTY_NAMES, P_VP: "VP", **JC_PROPERTY_NAMES}
+
+    def shear_modulus(self, params) -> float:
+        return params["G"]
+
+    def pack_material(self, props, params, rho, shear_modulus, bulk_modulus) -> None:
+        fill_common(props, params, rho, shear_modulus, bulk_modulus)
+        rateop = value(params, "RATEOP")
+        if rateop != 0.0:
+            raise MaterialInputError(f"MAT_JOHNSON_COOK: RATEOP = {rateop:g} ({_RATE_LAWS.get(rateop, 'unknown')} rate "
+                                     "law) is not implemented; only RATEOP = 0 (log-linear Johnson-Cook rate term)",
+                                     "RATEOP", expected="RATEOP = 0")
+        dmodel = value(params, "DMODEL")
+        if dmodel != 0.0:
+            raise MaterialInputError(f"MAT_JOHNSON_COOK: DMODEL = {dmodel:g} (Cockcroft-Latham damage) is not "
+                                     "implemented; only DMODEL = 0 (Johnson-Cook damage)", "DMODEL",
+                                     expected="DMODEL = 0")
+        A, B, N, C = (value(params, k) for k in ("A", "B", "N", "C"))
+        if A < 0.0:
+            raise MaterialInputError("MAT_JOHNSON_COOK: A < 0 (a curve of the strain term) is not implemented", "A",
+                                     expected="A >= 0")
+        for name, v in (("B", B), ("N", N), ("C", C)):
+            if v < 0.0:
+                raise MaterialInputError(f"MAT_JOHNSON_COOK: {name} = {v:g} < 0 is not supported (the return needs a "
+                                         "flow stress that does not decrease with plastic strain and rate)", name,
+                                         expected=f"{name} >= 0")
+        vp = value(params, "VP")
+        if vp not in (0.0, 1.0):
+            raise MaterialInputError(f"MAT_JOHNSON_COOK: VP = {vp:g} must be 0 or 1", "VP")
+        spall = value(params, "SPALL", 2.0) or 2.0
+        if spall not in (1.0, 2.0, 3.0):
+            raise MaterialInputError(f"MAT_JOHNSON_COOK: SPALL = {spall:g} must be 0, 1, 2 or 3", "SPALL")
+        pc = value(params, "PC")
+        if pc > 0.0:
+            raise MaterialInputError(f"MAT_JOHNSON_COOK: the tensile cutoff PC = {pc:g} must be <= 0", "PC")
+        tm, tr, m, cp = (value(params, k) for k in ("TM", "TR", "M", "CP"))
+        if cp > 0.0:
+            if not tm > tr:
+                raise MaterialInputError(f"MAT_JOHNSON_COOK: adiabatic heating (CP > 0) needs TM > TR "
+                                         f"(TM = {tm:g}, TR = {tr:g})", "TM")
+            if not m > 0.0:
+                raise MaterialInputError(f"MAT_JOHNSON_COOK: thermal softening needs M > 0 when CP > 0 (M = {m:g})",
+                                         "M")
+        epso = value(params, "EPSO", 1.0)
+        props[P_JC_A], props[P_JC_B], props[P_JC_N], props[P_JC_C], props[P_JC_M] = A, B, N, C, m
+        props[P_JC_TM], props[P_JC_TR], props[P_JC_CP] = tm, tr, cp
+        props[P_JC_EPSO] = epso if epso > 0.0 else 1.0
+        props[P_PC] = pc
+        props[P_JC_SPALL] = spall
+        props[P_JC_IT] = value(params, "IT")
+        ds = [value(params, f"D{k}") for k in range(1, 6)]
+        for k in range(5):
+            props[P_JC_D1 + k] = ds[k]
+        props[P_JC_EFMIN] = value(params, "EFMIN", 1.0e-6)
+        props[P_JC_EROD] = value(params, "EROD")
+        props[P_JC_CHI] = TAYLOR_QUINNEY
+        props[P_JC_FRACTURE] = 1.0 if (ds[0] != 0.0 or ds[1] != 0.0) else 0.0
+        props[P_VP] = vp
+
+    def notes(self, params, eos=None):
+        name, mid = self.keyword, params["MID"]
+        out = []
+        if not params.get("PC"):
+            out.append(f"{name} {mid}: PC = 0 allows no tension (SPALL {params.get('SPALL') or 2:g}); "
+                       "set PC < 0 (e.g. -1e20) to let the material carry tensile stress")
+        out.append(f"{name} {mid}: return solved to round-off for IT = {params.get('IT') or 0:g} (sphrun's choice, "
+                   "sphrun.materials.johnson_cook)")
+        if (params.get("CP") or 0.0) > 0:
+            out.append(f"{name} {mid}: adiabatic heating with Taylor-Quinney coefficient {TAYLOR_QUINNEY:g} "
+                       "(sphrun's choice)")
+        if params.get("D1") or params.get("D2"):
+            out.append(f"{name} {mid}: Johnson-Cook fracture on (failed points keep no deviatoric stress and "
+                       "no tension; deactivation follows CONTROL_SPH IEROD)")
+        else:
+            out.append(f"{name} {mid}: D1 = D2 = 0, Johnson-Cook fracture off")
+        if (params.get("EPSO") or 0.0) <= 0:
+            out.append(f"{name} {mid}: EPSO <= 0 read as 1 per time unit")
+        return tuple(out)
+
+    def initial_state(self, props):
+        return {"temp": float(props[P_JC_TR]), "damage": 0.0}
+
+    def update(self, props, dt, L, s, p, epsp, back, eps, yield_stress, failed, start, stop,
+               rho=None, rho0=None, e=None, temp=None, damage=None) -> None:
+        self.check_state(props, rho, rho0, e, temp, damage)
+        update_points(props, dt, L, s, p, epsp, eps, yield_stress, failed, rho, rho0, e, temp, damage, start, stop)
+
+
+MODEL = JohnsonCook()

@@ -1,5 +1,9 @@
-r"""*MAT_NULL (MAT_009): the point routine :func:`point` (LS-DYNA keyword manual ``*MAT_NULL``;
-lsdyna-keywords §5.4).
+r"""*MAT_NULL (MAT_009): the model :data:`MODEL` and its point routine :func:`point` (LS-DYNA keyword
+manual ``*MAT_NULL``; lsdyna-keywords §5.4).
+
+Translation (:meth:`Null.resolve`): G = 0, K the EOS's ambient bulk modulus; PC ≤ 0, MU ≥ 0,
+TEROD 0 or > 1, CEROD 0 or in (0, 1). No state of its own (pressure and erosion use the solver's
+ρ, ρ0, e); the wave speed is the EOS materials' (:func:`sphrun.materials.eos.sound_speeds`).
 
 * No deviatoric strength. With MU > 0 a Newtonian viscous deviator s = 2 MU D′ (MU the dynamic
   viscosity of the card) is returned each step, without memory; otherwise s = 0. (**Choice**: the
@@ -16,11 +20,12 @@ lsdyna-keywords §5.4).
 
 from __future__ import annotations
 
-from numba import njit
+from numba import njit, prange
 
 from ._tensor import _zero, add_strain, rate_parts
-from .eos import implicit_pressure
-from .layout import P_EOS_E0, P_NULL_CEROD, P_NULL_MU, P_NULL_TEROD, P_PC
+from .base import COMMON_PROPERTY_NAMES, MaterialInputError, fill_common, value
+from .eos import EosMaterialModel, implicit_pressure
+from .layout import (MAT_NULL, NULL_PROPERTY_NAMES, P_EOS_E0, P_NULL_CEROD, P_NULL_MU, P_NULL_TEROD, P_PC)
 
 
 @njit(cache=True)
@@ -67,3 +72,55 @@ def point(props, dt, L, s, p, eps, yield_stress, failed, rho, rho0, e, i):
     if failed[i] and pn < 0.0:
         pn = 0.0
     p[i] = pn
+
+
+@njit(cache=True, parallel=True)
+def update_points(props, dt, L, s, p, eps, yield_stress, failed, rho, rho0, e, start, stop):
+    """:func:`point` for ``start <= i < stop``."""
+    for i in prange(start, stop):
+        point(props, dt, L, s, p, eps, yield_stress, failed, rho, rho0, e, i)
+
+
+class Null(EosMaterialModel):
+    kind = MAT_NULL
+    keyword = "MAT_NULL"
+    label = "null (MAT_009)"
+    property_names = {**COMMON_PROPERTY_NAMES, **NULL_PROPERTY_NAMES}
+
+    def shear_modulus(self, params) -> float:
+        return 0.0
+
+    def pack_material(self, props, params, rho, shear_modulus, bulk_modulus) -> None:
+        fill_common(props, params, rho, shear_modulus, bulk_modulus)
+        pc = value(params, "PC")
+        if pc > 0.0:
+            raise MaterialInputError(f"MAT_NULL: the pressure cutoff PC = {pc:g} must be <= 0", "PC")
+        mu = value(params, "MU")
+        if mu < 0.0:
+            raise MaterialInputError(f"MAT_NULL: the viscosity MU = {mu:g} must be >= 0", "MU")
+        terod, cerod = value(params, "TEROD"), value(params, "CEROD")
+        if terod < 0.0 or 0.0 < terod <= 1.0:
+            raise MaterialInputError(f"MAT_NULL: TEROD = {terod:g} must be 0 (off) or > 1", "TEROD")
+        if cerod < 0.0 or cerod >= 1.0:
+            raise MaterialInputError(f"MAT_NULL: CEROD = {cerod:g} must be 0 (off) or in (0, 1)", "CEROD")
+        props[P_PC] = pc
+        props[P_NULL_MU] = mu
+        props[P_NULL_TEROD] = terod
+        props[P_NULL_CEROD] = cerod
+
+    def notes(self, params, eos=None):
+        mid = params["MID"]
+        out = []
+        if not params.get("PC"):
+            out.append(f"MAT_NULL {mid}: PC = 0 allows no tensile pressure; set PC < 0 to allow tension")
+        if (params.get("MU") or 0.0) > 0:
+            out.append(f"MAT_NULL {mid}: viscous deviatoric stress 2 MU D' (Newtonian, sphrun's reading of MU)")
+        return tuple(out)
+
+    def update(self, props, dt, L, s, p, epsp, back, eps, yield_stress, failed, start, stop,
+               rho=None, rho0=None, e=None, temp=None, damage=None) -> None:
+        self.check_state(props, rho, rho0, e, temp, damage)
+        update_points(props, dt, L, s, p, eps, yield_stress, failed, rho, rho0, e, start, stop)
+
+
+MODEL = Null()

@@ -1,7 +1,14 @@
-r"""*MAT_ELASTIC (MAT_001) and *MAT_PLASTIC_KINEMATIC (MAT_003): the point routine :func:`point`.
+r"""*MAT_PLASTIC_KINEMATIC (MAT_003): the model :data:`MODEL`, its point routine :func:`point` and the
+hypo-elastic pieces MAT_001 (:mod:`.elastic`) shares.
 
 Steps 1–5 of the update (rotation, hypo-elastic trial deviator, hypo-elastic pressure, total strain,
-return) are described in :mod:`sphrun.materials`; this module holds the MAT_003 return.
+return) are described in :mod:`sphrun.materials`; this module holds the MAT_003 return. MAT_001 runs
+the same routine with ``kind = 1`` (no back stress, no return, no failure).
+
+Translation (:meth:`PlasticKinematic.resolve`): G = E/(2(1+ν)), K = E/(3(1−2ν)) with −1 < ν < 0.5 and
+E > 0 (:func:`hypoelastic_moduli`); 0 ≤ ETAN < E, BETA ≤ 1, SRC and SRP both > 0 or both 0. State: the
+back stress ``back`` (deviatoric, (3, 3) per point, initially 0). Wave speed (:func:`sound_speeds`):
+the plane-wave speed sqrt((K + 4G/3)/ρ) at the current density.
 
 MAT_003 return (sph-theory §10, §10.1; Krieg & Key 1976; LS-DYNA/DYNA3D material 3)
 -----------------------------------------------------------------------------------
@@ -50,10 +57,12 @@ from __future__ import annotations
 
 import math
 
-from numba import njit
+from numba import njit, prange
 
 from ._tensor import _zero, add_strain, jaumann_rotate, rate_parts
-from .layout import (MAT_PLASTIC_KINEMATIC, P_BETA, P_EP, P_FS, P_G, P_K, P_SIGY, P_SRC, P_SRP, P_VP)
+from .base import MaterialInputError, MaterialModel, StateField, common_props, value
+from .layout import (MAT_PLASTIC_KINEMATIC, P_BETA, P_E, P_EP, P_ETAN, P_FS, P_G, P_K, P_SIGY, P_SRC, P_SRP, P_VP,
+                     PROPERTY_NAMES)
 
 _NEWTON_MAXIT = 200
 _NEWTON_RTOL = 1.0e-14
@@ -214,3 +223,85 @@ def point(kind, props, dt, L, s, p, epsp, back, eps, yield_stress, failed, i):
             _zero(s, i)
             _zero(back, i)
             yield_stress[i] = 0.0
+
+
+@njit(cache=True, parallel=True)
+def update_points(kind, props, dt, L, s, p, epsp, back, eps, yield_stress, failed, start, stop):
+    """:func:`point` for ``start <= i < stop`` (kind MAT_001 or MAT_003)."""
+    for i in prange(start, stop):
+        point(kind, props, dt, L, s, p, epsp, back, eps, yield_stress, failed, i)
+
+
+@njit(cache=True, parallel=True)
+def sound_speeds(props, rho, c, start, stop):
+    """c[i] = sqrt((K + 4G/3)/ρ_i) (ρ current; same bits as the NumPy expression)."""
+    K = props[P_K]
+    G = props[P_G]
+    m = K + 4.0 * G / 3.0
+    for i in prange(start, stop):
+        c[i] = math.sqrt(m / rho[i])
+
+
+def hypoelastic_moduli(params) -> tuple[float, float, float]:
+    """(RO, G, K) of an isotropic hypo-elastic card from E and PR (MAT_001, MAT_003)."""
+    if not -1.0 < params["PR"] < 0.5:
+        raise MaterialInputError(f"Poisson's ratio {params['PR']:g} is outside (-1, 0.5)", "PR")
+    if not params["E"] > 0:
+        raise MaterialInputError("Young's modulus must be > 0", "E")
+    G = params["E"] / (2.0 * (1.0 + params["PR"]))
+    K = params["E"] / (3.0 * (1.0 - 2.0 * params["PR"]))
+    return params["RO"], G, K
+
+
+class Hypoelastic(MaterialModel):
+    """The update and wave speed MAT_001 and MAT_003 share (:func:`update_points`, :func:`sound_speeds`)."""
+
+    def moduli(self, params, eos=None):
+        return hypoelastic_moduli(params)
+
+    def update(self, props, dt, L, s, p, epsp, back, eps, yield_stress, failed, start, stop,
+               rho=None, rho0=None, e=None, temp=None, damage=None) -> None:
+        update_points(self.kind, props, dt, L, s, p, epsp, back, eps, yield_stress, failed, start, stop)
+
+    def sound_speeds(self, props, rho, rho0, e, p, c, start, stop) -> None:
+        sound_speeds(props, rho, c, start, stop)
+
+
+class PlasticKinematic(Hypoelastic):
+    kind = MAT_PLASTIC_KINEMATIC
+    keyword = "MAT_PLASTIC_KINEMATIC"
+    label = "plastic kinematic (MAT_003)"
+    state_fields = (StateField("back", (3, 3), "back stress (deviatoric), kinematic hardening"),)
+    property_names = PROPERTY_NAMES
+
+    def moduli(self, params, eos=None):
+        rho, G, K = hypoelastic_moduli(params)
+        if params["BETA"] > 1.0:
+            raise MaterialInputError("BETA must lie in [0, 1]", "BETA")
+        if (params["SRC"] > 0) != (params["SRP"] > 0):
+            raise MaterialInputError("Cowper-Symonds rate effects need both SRC and SRP > 0", "SRP")
+        return rho, G, K
+
+    def pack(self, params, eos, rho, shear_modulus, bulk_modulus):
+        props = common_props(params, rho, shear_modulus, bulk_modulus)
+        E = props[P_E]
+        etan = value(params, "ETAN")
+        props[P_SIGY] = value(params, "SIGY")
+        props[P_ETAN] = etan
+        if not 0.0 <= etan < E:
+            raise MaterialInputError(f"MAT_003: ETAN = {etan:g} must lie in [0, E = {E:g})", "ETAN")
+        props[P_EP] = E * etan / (E - etan)
+        props[P_BETA] = value(params, "BETA")
+        props[P_SRC] = value(params, "SRC")
+        props[P_SRP] = value(params, "SRP")
+        props[P_FS] = value(params, "FS")
+        props[P_VP] = value(params, "VP")
+        return props
+
+    def notes(self, params, eos=None):
+        if params.get("VP") == 1.0:
+            return (f"MAT_003 {params['MID']}: VP = 1 (viscoplastic rate formulation)",)
+        return ()
+
+
+MODEL = PlasticKinematic()

@@ -12,11 +12,12 @@ Resolution rules (sources: LS-DYNA keyword reference, conventions page):
 * mass rule of the generators: m = ρ · (exact geometric volume) / N;
 * h0 per SPH part: SPHINI, or CSLH × the part's largest nearest-neighbour distance
   (:mod:`sphrun.sph.smoothing`); bounds HMIN·h0, HMAX·h0;
-* materials: G = E/(2(1+ν)), K = E/(3(1−2ν)); with an EOS (MAT_NULL, MAT_JOHNSON_COOK) K is the
-  EOS's ambient isentropic bulk modulus ρ0 c0² (C1 + C5 E0 + C4 (C0 + C4 E0) of the linear
-  polynomial, ρ0 C² + (A + γ0²) E0 of Gruneisen; C1 and ρ0 C² when E0 = 0), and the card and its EOS
-  are checked by ``sphrun.materials.pack`` (RATEOP ≠ 0, DMODEL ≠ 0, EOS V0 ≠ 1, Gruneisen LCID … are
-  refused, naming the field);
+* materials (:mod:`.library`, by their model in :mod:`sphrun.materials.registry`): G = E/(2(1+ν)),
+  K = E/(3(1−2ν)); with an EOS (MAT_NULL, MAT_JOHNSON_COOK) K is the EOS's ambient isentropic bulk
+  modulus ρ0 c0² (C1 + C5 E0 + C4 (C0 + C4 E0) of the linear polynomial, ρ0 C² + (A + γ0²) E0 of
+  Gruneisen; C1 and ρ0 C² when E0 = 0); the card and its EOS are validated once there and packed into
+  ``Material.props`` (RATEOP ≠ 0, DMODEL ≠ 0, EOS V0 ≠ 1, Gruneisen LCID … are refused, naming the card
+  and field);
 * the stable-time-step estimate uses the plane-wave speed c = sqrt((K + 4G/3)/ρ):
   SPH Δt = TSSFAC · min h0/(c + |v|); hexahedra Δt = TSSFAC · min L_e/(c + |v|) with
   L_e = V_e / (largest face area), as LS-DYNA's solid element;
@@ -36,10 +37,9 @@ import numpy as np
 from ..deck import Deck, Entry
 from ..errors import ModelError, Where
 from ..sph import forms as _forms
-from . import generate
-from .model import (EOS_GRUNEISEN, EOS_LINEAR_POLYNOMIAL, MAT_ELASTIC, MAT_JOHNSON_COOK, MAT_NULL,
-                    MAT_PLASTIC_KINEMATIC, SOLID, SPH, Control, Curve, Eos, Hexes, HistoryPoint, Material,
-                    Model, Nodes, Outputs, Part, Particles, SectionSolid, SectionSPH, Spc, SymmetryPlane, Wall)
+from . import generate, library
+from .model import (SOLID, SPH, Control, Curve, Eos, Hexes, HistoryPoint, Material, Model, Nodes, Outputs, Part,
+                    Particles, SectionSolid, SectionSPH, Spc, SymmetryPlane, Wall)
 
 # Planned bytes of solver state per particle (positions, velocities, stresses, neighbour lists ...):
 # used to refuse a generator whose particles would not fit in memory before allocating them.
@@ -60,6 +60,18 @@ class _Builder:
     # -- helpers ---------------------------------------------------------------------------------
     def note(self, text: str) -> None:
         self.notes.append(text)
+
+    def note_once(self, text: str) -> None:
+        if text not in self.notes:
+            self.notes.append(text)
+
+    def ignored(self, where, text: str) -> None:
+        """Warn and record that ``--lenient`` ignores a setting (``text`` says which)."""
+        from ..log import warn
+
+        msg = f"{where}: {text}; ignored (--lenient)"
+        warn(msg)
+        self.note(msg)
 
     def unsupported(self, e: Entry, field: str | None, what: str, ignorable: bool = True) -> None:
         if self.lenient and ignorable:
@@ -203,113 +215,15 @@ class _Builder:
         return out
 
     def eos(self) -> dict[int, Eos]:
-        out = {}
-        self.eos_entries: dict[int, Entry] = {}
-        for e in self.deck.find("EOS_LINEAR_POLYNOMIAL"):
-            out[e["EOSID"]] = Eos(e["EOSID"], EOS_LINEAR_POLYNOMIAL, e.resolved_values())
-            self.eos_entries[e["EOSID"]] = e
-        for e in self.deck.find("EOS_GRUNEISEN"):
-            if e["C"] is None or not e["C"] > 0:
-                raise e.error("the bulk sound speed C must be > 0", "C", cls=ModelError)
-            out[e["EOSID"]] = Eos(e["EOSID"], EOS_GRUNEISEN, e.resolved_values())
-            self.eos_entries[e["EOSID"]] = e
+        out, self.eos_entries = library.equations_of_state(self)
         return out
-
-    def eos_material(self, e: Entry, kind: int, eos: Eos, part: Entry, p: dict) -> tuple[float, float]:
-        """(G, K) of MAT_NULL / MAT_JOHNSON_COOK, after checking the card and the EOS it uses with
-        :func:`sphrun.materials.pack` (unsupported settings become a ModelError at their field)."""
-        from .. import materials
-        from ..materials.eos import ambient_bulk_modulus
-
-        name = MATERIAL_NAMES_SHORT[kind]
-        ee = getattr(self, "eos_entries", {}).get(eos.eosid)
-        ep = eos.params or {}
-        if ee is not None:
-            if (ep.get("V0") or 1.0) != 1.0:
-                self.unsupported(ee, "V0", f"EOS V0 = {ep['V0']:g} (initial relative volume other than 1)")
-            if eos.kind == EOS_GRUNEISEN and ep.get("LCID"):
-                self.unsupported(ee, "LCID", "EOS_GRUNEISEN energy deposition (LCID)")
-        # what runs: V0 = 1 and no energy deposition (refused above unless --lenient ignored them)
-        eos_used = Eos(eos.eosid, eos.kind, {**ep, "V0": 1.0, "LCID": 0})
-        rho = p["RO"]
-        K = ambient_bulk_modulus(eos.kind, ep, rho)
-        if not K > 0:
-            raise part.error(f"the EOS of this part has no positive ambient bulk modulus (K = {K:g})",
-                             "EOSID", cls=ModelError)
-        G = p["G"] if kind == MAT_JOHNSON_COOK else 0.0
-        if kind == MAT_JOHNSON_COOK and p["A"] < 0:
-            self.unsupported(e, "A", "MAT_JOHNSON_COOK with a curve for A (A < 0)", ignorable=False)
-        try:
-            materials.pack(Material(e["MID"], kind, rho, p, G, K), eos_used)
-        except materials.MaterialInputError as exc:
-            raise e.error(str(exc), exc.field if exc.field in p else None, cls=ModelError) from None
-        mid = e["MID"]
-        notes = []
-        if kind == MAT_JOHNSON_COOK:
-            if not p.get("PC"):
-                notes.append(f"{name} {mid}: PC = 0 allows no tension (SPALL {p.get('SPALL') or 2:g}); "
-                             "set PC < 0 (e.g. -1e20) to let the material carry tensile stress")
-            notes.append(f"{name} {mid}: return solved to round-off for IT = {p.get('IT') or 0:g} (sphrun's choice, "
-                         "sphrun.materials.johnson_cook)")
-            if (p.get("CP") or 0.0) > 0:
-                notes.append(f"{name} {mid}: adiabatic heating with Taylor-Quinney coefficient "
-                             f"{materials.TAYLOR_QUINNEY:g} (sphrun's choice)")
-            if p.get("D1") or p.get("D2"):
-                notes.append(f"{name} {mid}: Johnson-Cook fracture on (failed points keep no deviatoric stress and "
-                             "no tension; deactivation follows CONTROL_SPH IEROD)")
-            else:
-                notes.append(f"{name} {mid}: D1 = D2 = 0, Johnson-Cook fracture off")
-            if (p.get("EPSO") or 0.0) <= 0:
-                notes.append(f"{name} {mid}: EPSO <= 0 read as 1 per time unit")
-        else:
-            if not p.get("PC"):
-                notes.append(f"{name} {mid}: PC = 0 allows no tensile pressure; set PC < 0 to allow tension")
-            if (p.get("MU") or 0.0) > 0:
-                notes.append(f"{name} {mid}: viscous deviatoric stress 2 MU D' (Newtonian, sphrun's reading of MU)")
-        for text in notes:
-            if text not in self.notes:
-                self.note(text)
-        return G, K
 
     def materials(self) -> dict[int, tuple[Entry, int]]:
-        out = {}
-        for name, kind in (("MAT_ELASTIC", MAT_ELASTIC), ("MAT_PLASTIC_KINEMATIC", MAT_PLASTIC_KINEMATIC),
-                           ("MAT_NULL", MAT_NULL), ("MAT_JOHNSON_COOK", MAT_JOHNSON_COOK)):
-            for e in self.deck.find(name):
-                out[e["MID"]] = (e, kind)
-        return out
+        return library.material_entries(self)
 
     def material(self, e: Entry, kind: int, eos: Eos | None, part: Entry) -> Material:
-        p = e.resolved_values()
-        rho = p["RO"]
-        title = p.get("TITLE") or ""
-        if kind in (MAT_ELASTIC, MAT_PLASTIC_KINEMATIC):
-            if kind == MAT_ELASTIC and p["E"] < 0:
-                self.unsupported(e, "E", "MAT_ELASTIC with E < 0 (modulus curve)", ignorable=False)
-            if not -1.0 < p["PR"] < 0.5:
-                raise e.error(f"Poisson's ratio {p['PR']:g} is outside (-1, 0.5)", "PR", cls=ModelError)
-            if not p["E"] > 0:
-                raise e.error("Young's modulus must be > 0", "E", cls=ModelError)
-            G = p["E"] / (2.0 * (1.0 + p["PR"]))
-            K = p["E"] / (3.0 * (1.0 - 2.0 * p["PR"]))
-            if kind == MAT_PLASTIC_KINEMATIC:
-                if p["ETAN"] >= p["E"]:
-                    raise e.error("ETAN must be smaller than E", "ETAN", cls=ModelError)
-                if p["BETA"] > 1.0:
-                    raise e.error("BETA must lie in [0, 1]", "BETA", cls=ModelError)
-                if (p["SRC"] > 0) != (p["SRP"] > 0):
-                    raise e.error("Cowper-Symonds rate effects need both SRC and SRP > 0", "SRP", cls=ModelError)
-                if p["VP"] == 1.0:
-                    self.note(f"MAT_003 {e['MID']}: VP = 1 (viscoplastic rate formulation)")
-            if eos is not None:
-                self.note(f"PART {part['PID']}: EOSID {eos.eosid} given with {MATERIAL_NAMES_SHORT[kind]}; "
-                          "the pressure comes from the material's bulk modulus, the EOS is not used")
-        else:
-            if eos is None:
-                raise part.error(f"{MATERIAL_NAMES_SHORT[kind]} needs an equation of state", "EOSID",
-                                 expected="EOSID of an *EOS_ keyword", cls=ModelError)
-            G, K = self.eos_material(e, kind, eos, part, p)
-        return Material(e["MID"], kind, rho, p, G, K, title)
+        """The Material of card ``e`` on ``part``, resolved by its model (sphrun.materials.registry)."""
+        return library.material(self, e, kind, eos, part, self.eos_entries)
 
     # -- geometry ----------------------------------------------------------------------------------
     def check_memory(self, e: Entry, count: int, per: int, what: str) -> None:
@@ -322,10 +236,6 @@ class _Builder:
             raise e.error(f"this generator would create {count:,} {what}, needing about "
                           f"{need / 2**30:,.1f} GiB; this machine has {total / 2**30:,.1f} GiB", None,
                           expected="a coarser pitch or a smaller body", cls=ModelError)
-
-
-MATERIAL_NAMES_SHORT = {MAT_ELASTIC: "MAT_ELASTIC", MAT_PLASTIC_KINEMATIC: "MAT_PLASTIC_KINEMATIC",
-                        MAT_NULL: "MAT_NULL", MAT_JOHNSON_COOK: "MAT_JOHNSON_COOK"}
 
 
 def _unit(v, e: Entry, field: str) -> np.ndarray:

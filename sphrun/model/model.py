@@ -19,13 +19,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
-# Material type codes are LS-DYNA's material numbers; EOS codes are LS-DYNA's EOS numbers.
-MAT_ELASTIC, MAT_PLASTIC_KINEMATIC, MAT_NULL, MAT_JOHNSON_COOK = 1, 3, 9, 15
-EOS_NONE, EOS_LINEAR_POLYNOMIAL, EOS_GRUNEISEN = 0, 1, 4
-MATERIAL_NAMES = {MAT_ELASTIC: "elastic (MAT_001)", MAT_PLASTIC_KINEMATIC: "plastic kinematic (MAT_003)",
-                  MAT_NULL: "null (MAT_009)", MAT_JOHNSON_COOK: "Johnson-Cook (MAT_015)"}
-EOS_NAMES = {EOS_NONE: "none", EOS_LINEAR_POLYNOMIAL: "linear polynomial (EOS_001)",
-             EOS_GRUNEISEN: "Gruneisen (EOS_004)"}
+# Material type codes are LS-DYNA's material numbers, EOS codes LS-DYNA's EOS numbers: defined once, in
+# sphrun.materials (layout, registry), re-exported here.
+from ..materials import registry as _materials
+from ..materials.eos import EOS_NAMES  # noqa: F401  (re-exported)
+from ..materials.layout import (EOS_GRUNEISEN, EOS_LINEAR_POLYNOMIAL, EOS_NONE, MAT_ELASTIC,  # noqa: F401
+                                MAT_JOHNSON_COOK, MAT_NULL, MAT_PLASTIC_KINEMATIC)
+
+MATERIAL_NAMES = {m.kind: m.label for m in _materials.models()}
 
 SPH, SOLID = "sph", "solid"
 
@@ -93,14 +94,16 @@ class SectionSolid:
 
 @dataclass(frozen=True)
 class Material:
-    """A material with resolved parameters. ``params`` holds the card's values by LS-DYNA name."""
+    """A resolved material: its kind (LS-DYNA material number) and the packed property vector its
+    material model reads (``sphrun.materials.registry.get(kind)``; slots in sphrun.materials.layout,
+    the part's EOS included). LS-DYNA field names end at the builder; ``props`` is read-only."""
 
     mid: int
     kind: int
     rho: float
-    params: dict
-    shear_modulus: float  # G
-    bulk_modulus: float  # K (from E, nu or from the EOS)
+    props: np.ndarray = field(repr=False, compare=False)
+    shear_modulus: float = 0.0  # G
+    bulk_modulus: float = 0.0  # K (from E, nu or from the EOS)
     title: str = ""
 
     @property
@@ -111,6 +114,15 @@ class Material:
     def sound_speed(self) -> float:
         """Plane-wave (dilatational) speed sqrt((K + 4G/3)/rho), the time-step speed sphrun uses."""
         return float(np.sqrt((self.bulk_modulus + 4.0 * self.shear_modulus / 3.0) / self.rho))
+
+    @property
+    def model(self):
+        """The material model (sphrun.materials.base.MaterialModel) of this kind."""
+        return _materials.get(self.kind)
+
+    def named_props(self) -> dict[str, float]:
+        """The packed values by name (reports)."""
+        return self.model.describe(self.props)
 
 
 @dataclass(frozen=True)

@@ -8,13 +8,13 @@ never taken from the code under test.
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numba
 import numpy as np
 import pytest
 
 import sphrun.materials as mats
-from sphrun.model.model import Material
 
 E, NU, RHO = 200.0e3, 0.3, 7.85e-9  # MPa, -, t/mm^3
 G = E / (2.0 * (1.0 + NU))
@@ -22,13 +22,27 @@ K = E / (3.0 * (1.0 - 2.0 * NU))
 SIG0 = 250.0
 
 
-def material(kind=3, **kw) -> Material:
-    params = dict(E=E, PR=NU, SIGY=SIG0, ETAN=20.0e3, BETA=0.0, SRC=0.0, SRP=0.0, FS=0.0, VP=0.0)
+class Card(NamedTuple):
+    """A material card (values by LS-DYNA name) with the moduli this file derives for it."""
+
+    kind: int
+    params: dict
+    G: float
+    K: float
+
+
+def material(kind=3, **kw) -> Card:
+    params = dict(MID=1, RO=RHO, E=E, PR=NU, SIGY=SIG0, ETAN=20.0e3, BETA=0.0, SRC=0.0, SRP=0.0, FS=0.0, VP=0.0)
     params.update(kw)
     if kind == 1:
-        params = dict(E=params["E"], PR=params["PR"])
+        params = dict(MID=1, RO=RHO, E=params["E"], PR=params["PR"])
     e, nu = params["E"], params["PR"]
-    return Material(1, kind, RHO, params, e / (2 * (1 + nu)), e / (3 * (1 - 2 * nu)))
+    return Card(kind, params, e / (2 * (1 + nu)), e / (3 * (1 - 2 * nu)))
+
+
+def pack(card: Card) -> np.ndarray:
+    """The property vector of ``card`` packed by its material model with the moduli given here."""
+    return mats.registry.get(card.kind).pack(card.params, None, RHO, card.G, card.K)
 
 
 class Point:
@@ -114,14 +128,14 @@ def reversed_path(eps, eps1, etan, beta):
 # --- tests -----------------------------------------------------------------------------------------
 def test_pack_indices_and_sound_speed():
     m = material(ETAN=2000.0, BETA=0.25, SRC=40.4, SRP=5.0, FS=0.3, VP=1.0)
-    pr = mats.pack(m)
+    pr = pack(m)
     assert pr.dtype == np.float64 and pr.shape == (mats.NPROP,)
     assert pr[mats.P_RHO] == RHO and pr[mats.P_G] == pytest.approx(G) and pr[mats.P_K] == pytest.approx(K)
     assert pr[mats.P_SIGY] == SIG0 and pr[mats.P_BETA] == 0.25
     assert pr[mats.P_EP] == pytest.approx(E * 2000.0 / (E - 2000.0), rel=1e-15)
     assert (pr[mats.P_SRC], pr[mats.P_SRP], pr[mats.P_FS], pr[mats.P_VP]) == (40.4, 5.0, 0.3, 1.0)
-    assert mats.sound_speed(3, pr, RHO) == pytest.approx(m.sound_speed, rel=1e-14)
-    assert mats.sound_speed(1, mats.pack(material(1)), RHO) == pytest.approx(
+    assert mats.sound_speed(3, pr, RHO) == pytest.approx(math.sqrt((m.K + 4 * m.G / 3) / RHO), rel=1e-14)
+    assert mats.sound_speed(1, pack(material(1)), RHO) == pytest.approx(
         math.sqrt((K + 4 * G / 3) / RHO), rel=1e-14)
     assert mats.IMPLEMENTED == {1, 3, 9, 15}  # MAT_NULL and MAT_JOHNSON_COOK: tests/unit/test_materials_jc.py
     assert mats.P_VP < mats.P_MAT_FIRST < mats.P_EOS_FIRST < mats.NPROP
@@ -136,7 +150,7 @@ def test_unimplemented_kind_raises():
 @pytest.mark.parametrize("beta", [0.0, 0.5, 1.0])
 def test_uniaxial_stress_bilinear_and_reversal(beta):
     etan = 20.0e3
-    pt = Point(3, mats.pack(material(ETAN=etan, BETA=beta)))
+    pt = Point(3, pack(material(ETAN=etan, BETA=beta)))
     rate, dt = 100.0, 1.0e-6  # Δε = 1e-4 per step; yield strain 1.25e-3
     n_up = 150  # to ε1 = 1.5 %
     for n in range(1, n_up + 1):
@@ -184,7 +198,7 @@ def test_cowper_symonds_scale_yield(rate, beta):
     C, P, etan = 40.4, 5.0, 20.0e3
     ep_mod = E * etan / (E - etan)
     f = cs_factor(rate, C, P)
-    pt = Point(3, mats.pack(material(ETAN=etan, BETA=beta, SRC=C, SRP=P, VP=0.0)))
+    pt = Point(3, pack(material(ETAN=etan, BETA=beta, SRC=C, SRP=P, VP=0.0)))
     n_steps, eps_total = 200, 0.05
     dt = eps_total / (n_steps * rate)
     L = isochoric_tension(rate)
@@ -207,7 +221,7 @@ def test_cowper_symonds_scale_yield(rate, beta):
 
 def test_cowper_symonds_off_unless_both_constants():
     for src, srp in ((0.0, 5.0), (40.4, 0.0), (0.0, 0.0)):
-        pt = Point(3, mats.pack(material(ETAN=0.0, SRC=src, SRP=srp)))
+        pt = Point(3, pack(material(ETAN=0.0, SRC=src, SRP=srp)))
         for _ in range(100):
             pt.step(isochoric_tension(1000.0), 1e-6)
         assert von_mises(pt.s[0]) == pytest.approx(SIG0, rel=1e-12)
@@ -219,7 +233,7 @@ def test_cowper_symonds_viscoplastic(rate):
     C, P = 40.4, 5.0
     # perfect plasticity: in steady flow the plastic rate equals the imposed rate, so the von Mises
     # stress tends to σ0 [1 + (rate/C)^(1/P)]
-    pt = Point(3, mats.pack(material(ETAN=0.0, SRC=C, SRP=P, VP=1.0)))
+    pt = Point(3, pack(material(ETAN=0.0, SRC=C, SRP=P, VP=1.0)))
     n_steps, eps_total = 400, 0.05
     dt = eps_total / (n_steps * rate)
     for _ in range(n_steps):
@@ -235,7 +249,7 @@ def test_cowper_symonds_viscoplastic(rate):
     # with mixed hardening the consistency f(Δε̄ᵖ/Δt)·(σ0 + β E_p ε̄ᵖ) = q(s − α) holds every step
     etan, beta = 20.0e3, 0.5
     ep_mod = E * etan / (E - etan)
-    pt = Point(3, mats.pack(material(ETAN=etan, BETA=beta, SRC=C, SRP=P, VP=1.0)))
+    pt = Point(3, pack(material(ETAN=etan, BETA=beta, SRC=C, SRP=P, VP=1.0)))
     L = isochoric_tension(rate) + np.array([[0.0, 0.3, 0.0], [0.1, 0.0, 0.2], [0.0, 0.0, 0.0]]) * rate
     for _ in range(100):
         before = pt.epsp[0]
@@ -250,7 +264,7 @@ def test_cowper_symonds_viscoplastic(rate):
 
 @pytest.mark.parametrize("kind", [1, 3])
 def test_uniaxial_strain_elastic(kind):
-    pt = Point(kind, mats.pack(material(kind, SIGY=1.0e6)))
+    pt = Point(kind, pack(material(kind, SIGY=1.0e6)))
     rate, dt = -50.0, 1e-6
     for n in range(1, 101):
         pt.step(np.diag([rate, 0.0, 0.0]), dt)
@@ -282,7 +296,7 @@ def test_objectivity_rigid_rotation():
     R, X = rodrigues(axis, theta)
     errors = []
     for n_steps in (50, 100, 200):
-        pt = Point(3, mats.pack(material(SIGY=1.0e5)))
+        pt = Point(3, pack(material(SIGY=1.0e5)))
         pt.s[0], pt.back[0], pt.p[0] = s0, a0, 123.0
         dt = theta / omega / n_steps
         L = omega * X  # v = ω × x  →  L = ω [n]×, skew
@@ -306,7 +320,7 @@ def test_objectivity_rigid_rotation():
 @pytest.mark.parametrize("vp", [0.0, 1.0])
 def test_failure_at_fs(vp):
     fs = 0.02
-    pt = Point(3, mats.pack(material(ETAN=0.0, FS=fs, VP=vp, SRC=40.4 if vp else 0.0, SRP=5.0 if vp else 0.0)))
+    pt = Point(3, pack(material(ETAN=0.0, FS=fs, VP=vp, SRC=40.4 if vp else 0.0, SRP=5.0 if vp else 0.0)))
     L = isochoric_tension(500.0)
     dt = 2e-6
     failed_at = None
@@ -329,7 +343,7 @@ def test_failure_at_fs(vp):
 
 @pytest.mark.parametrize("fs", [0.0, -0.01])
 def test_no_failure_for_nonpositive_fs(fs):
-    pt = Point(3, mats.pack(material(ETAN=0.0, FS=fs)))
+    pt = Point(3, pack(material(ETAN=0.0, FS=fs)))
     for _ in range(100):
         pt.step(isochoric_tension(500.0), 2e-6)
     assert pt.epsp[0] > 0.05 and not pt.failed[0]
@@ -341,7 +355,7 @@ def test_slice_only_and_thread_count_independent():
         pytest.skip("needs 2 Numba threads")
     rng = np.random.default_rng(3)
     n = 3000
-    props = mats.pack(material(ETAN=5.0e3, BETA=0.3, SRC=40.4, SRP=5.0, FS=0.01, VP=1.0))
+    props = pack(material(ETAN=5.0e3, BETA=0.3, SRC=40.4, SRP=5.0, FS=0.01, VP=1.0))
     Ls = [rng.normal(size=(n, 3, 3)) * 2.0e3 for _ in range(5)]
     results = []
     before = numba.get_num_threads()

@@ -10,6 +10,7 @@ The point driver mimics the solver's order (sphrun.solver.loop.SPHRun.rate_pass)
 from __future__ import annotations
 
 import math
+from typing import NamedTuple
 
 import numpy as np
 import pytest
@@ -18,7 +19,7 @@ import sphrun.materials as mats
 from sphrun.deck.yamlfile import read_yaml_string
 from sphrun.errors import ModelError
 from sphrun.model.build import build_model
-from sphrun.model.model import Eos, Material
+from sphrun.model.model import Eos
 
 # copper of the Taylor benchmark (validation-data §4.1), mm-s-t-MPa
 E_CU, NU_CU, RHO = 117.0e3, 0.35, 8.93e-9
@@ -30,18 +31,32 @@ CP_CU = 3.83e8  # 383 J/(kg K) in mm^2/(s^2 K)
 CHI = 0.9
 
 
-def jc(**kw) -> Material:
-    params = dict(RO=RHO, G=G, E=None, PR=None, VP=0.0, RATEOP=0.0, A=A_JC, B=B_JC, N=N_JC, C=C_JC, M=M_JC,
+class Card(NamedTuple):
+    """A material card (values by LS-DYNA name) with the moduli this file gives it."""
+
+    kind: int
+    params: dict
+    G: float
+    K: float
+
+
+def pack(card: Card, eos: Eos | None = None) -> np.ndarray:
+    """The property vector of ``card`` (and ``eos``) packed by its material model with the moduli given here."""
+    return mats.registry.get(card.kind).pack(card.params, eos, RHO, card.G, card.K)
+
+
+def jc(**kw) -> Card:
+    params = dict(MID=1, RO=RHO, G=G, E=None, PR=None, VP=0.0, RATEOP=0.0, A=A_JC, B=B_JC, N=N_JC, C=C_JC, M=M_JC,
                   TM=TM, TR=TR, EPSO=1.0, CP=None, PC=-1.0e20, SPALL=1.0, IT=0.0, D1=0.0, D2=0.0, D3=0.0,
                   D4=0.0, D5=0.0, EFMIN=1.0e-6, EROD=0.0, DMODEL=0.0)
     params.update(kw)
-    return Material(1, 15, RHO, params, G, K)
+    return Card(15, params, G, K)
 
 
-def null(**kw) -> Material:
-    params = dict(RO=RHO, PC=-1.0e20, MU=0.0, TEROD=0.0, CEROD=0.0)
+def null(**kw) -> Card:
+    params = dict(MID=2, RO=RHO, PC=-1.0e20, MU=0.0, TEROD=0.0, CEROD=0.0)
     params.update(kw)
-    return Material(2, 9, RHO, params, 0.0, K)
+    return Card(9, params, 0.0, K)
 
 
 def linear(**kw) -> Eos:
@@ -178,7 +193,7 @@ def test_pack_slots_and_refusals():
     assert (mats.P_RHO, mats.P_G, mats.P_K, mats.P_E, mats.P_PR, mats.P_SIGY, mats.P_ETAN, mats.P_EP,
             mats.P_BETA, mats.P_SRC, mats.P_SRP, mats.P_FS, mats.P_VP) == tuple(range(13))
     assert (mats.P_MAT_FIRST, mats.P_EOS_FIRST, mats.NPROP) == (16, 40, 64)
-    pr = mats.pack(jc(CP=CP_CU, D1=0.54, D2=4.89, D3=-3.03, SPALL=0.0, EPSO=0.0, VP=1.0), linear(E0=5.0))
+    pr = pack(jc(CP=CP_CU, D1=0.54, D2=4.89, D3=-3.03, SPALL=0.0, EPSO=0.0, VP=1.0), linear(E0=5.0))
     assert pr[mats.P_G] == G and pr[mats.P_K] == K and pr[mats.P_RHO] == RHO
     assert (pr[mats.P_JC_A], pr[mats.P_JC_B], pr[mats.P_JC_N], pr[mats.P_JC_C], pr[mats.P_JC_M]) == \
         (A_JC, B_JC, N_JC, C_JC, M_JC)
@@ -187,26 +202,26 @@ def test_pack_slots_and_refusals():
     assert pr[mats.P_JC_FRACTURE] == 1.0 and pr[mats.P_JC_CHI] == CHI and pr[mats.P_JC_D3] == -3.03
     assert pr[mats.P_EOS_TYPE] == 1 and pr[mats.P_EOS_E0] == 5.0 and pr[mats.P_EOS_C1] == K
     assert mats.initial_temperature(15, pr) == TR and mats.initial_temperature(3, pr) == 0.0
-    assert mats.pack(jc(), linear())[mats.P_JC_FRACTURE] == 0.0
+    assert pack(jc(), linear())[mats.P_JC_FRACTURE] == 0.0
     with pytest.raises(ValueError, match="RATEOP") as e:
-        mats.pack(jc(RATEOP=3.0), linear())
+        pack(jc(RATEOP=3.0), linear())
     assert e.value.field == "RATEOP"
     for bad, field in ((dict(DMODEL=1.0), "DMODEL"), (dict(A=-1.0), "A"), (dict(B=-5.0), "B"),
                        (dict(PC=10.0), "PC"), (dict(CP=CP_CU, TM=200.0), "TM"), (dict(CP=CP_CU, M=0.0), "M")):
         with pytest.raises(mats.MaterialInputError) as e:
-            mats.pack(jc(**bad), linear())
+            pack(jc(**bad), linear())
         assert e.value.field == field
     with pytest.raises(ValueError, match="equation of state") as e:
-        mats.pack(jc())
+        pack(jc())
     assert e.value.field == "EOSID"
     with pytest.raises(ValueError, match="V0"):
-        mats.pack(null(), linear(V0=0.9))
+        pack(null(), linear(V0=0.9))
     with pytest.raises(ValueError, match="LCID"):
-        mats.pack(null(), gruneisen(LCID=3))
+        pack(null(), gruneisen(LCID=3))
 
 
 def test_eos_kinds_need_state_and_eos():
-    pr = mats.pack(jc(), linear())
+    pr = pack(jc(), linear())
     a = [np.zeros((1, 3, 3)), np.zeros(1), np.zeros(1), np.zeros((1, 3, 3)), np.zeros((1, 3, 3)), np.zeros(1),
          np.zeros(1, dtype=np.bool_)]
     with pytest.raises(ValueError, match="need rho"):
@@ -226,7 +241,7 @@ def test_linear_polynomial_pressure(kind):
     coef = dict(C0=7.0, C1=K, C2=2.0 * K, C3=-0.5 * K, C4=0.4, C5=0.3, C6=0.2)
     E0, e_spec = 50.0, 2.0e9  # E0 per reference volume (MPa), e per mass (mm^2/s^2)
     mat = jc(A=1.0e6) if kind == 15 else null()
-    pr = mats.pack(mat, linear(E0=E0, **coef))
+    pr = pack(mat, linear(E0=E0, **coef))
     for mu in MUS:
         pt = Pt(kind, pr)
         pt.rho[0] = RHO * (1 + mu)
@@ -242,7 +257,7 @@ def test_linear_polynomial_pressure(kind):
 def test_gruneisen_pressure(kind):
     E0, e_spec = 30.0, 1.5e9
     mat = jc(A=1.0e6) if kind == 15 else null()
-    pr = mats.pack(mat, gruneisen(E0=E0))
+    pr = pack(mat, gruneisen(E0=E0))
     for mu in MUS:
         pt = Pt(kind, pr)
         pt.rho[0] = RHO * (1 + mu)
@@ -252,7 +267,7 @@ def test_gruneisen_pressure(kind):
     # E = 0: exactly rho0 C^2 mu in expansion, rho0 C^2 mu (1 + O(mu)) in compression
     k0 = RHO * GR["C"] ** 2
     for mu in (-1e-2, -1e-4, 1e-6, 1e-4, 1e-3, 1e-2):
-        pt = Pt(kind, mats.pack(mat, gruneisen()))
+        pt = Pt(kind, pack(mat, gruneisen()))
         pt.rho[0] = RHO * (1 + mu)
         pt.step(np.zeros((3, 3)), 1e-7)
         ratio = pt.p[0] / (k0 * mu)
@@ -267,7 +282,7 @@ def test_energy_coupled_pressure_is_time_centred():
     for eos, pfun in ((linear(C4=1.8, C5=0.5, E0=20.0), lambda mu, E: lin_p(mu, E, C4=1.8, C5=0.5)),
                       (gruneisen(E0=20.0), gr_p)):
         for mat, kind in ((null(MU=2.0e-3), 9), (jc(), 15)):
-            pt = Pt(kind, mats.pack(mat, eos))
+            pt = Pt(kind, pack(mat, eos))
             L = np.diag([-3000.0, -1000.0, -2000.0]) + np.array([[0, 400.0, 0], [0, 0, 0], [0, -200.0, 0]])
             for n in range(60):
                 pt.step(L if n < 40 else -0.5 * L, 2e-7)
@@ -282,7 +297,7 @@ def test_sound_speeds():
     e = np.array([0.0, 1e9, 3e9, 1e9])
     for eos, pfun in ((linear(C2=3 * K, C4=1.5, E0=10.0), lambda mu, E: lin_p(mu, E, C2=3 * K, C4=1.5)),
                       (gruneisen(E0=10.0), gr_p)):
-        pr = mats.pack(jc(), eos)
+        pr = pack(jc(), eos)
         E = 10.0 + RHO * e
         p = np.array([pfun(r / RHO - 1, x) for r, x in zip(rho, E)])
         c = np.zeros(n)
@@ -296,8 +311,8 @@ def test_sound_speeds():
         assert c[2] > math.sqrt((K + 4 * G / 3) / rho[2])  # stiffer in compression
         assert c[3] == pytest.approx(math.sqrt((K + 4 * G / 3) / rho[3]), rel=1e-12)  # ambient floor
     # MAT_003: the plane-wave speed, same bits as the NumPy expression of the solver
-    m3 = Material(1, 3, RHO, dict(E=E_CU, PR=NU_CU, SIGY=400.0, ETAN=0.0), G, K)
-    pr3 = mats.pack(m3)
+    m3 = Card(3, dict(E=E_CU, PR=NU_CU, SIGY=400.0, ETAN=0.0), G, K)
+    pr3 = pack(m3)
     c = np.zeros(n)
     mats.sound_speeds(3, pr3, rho, rho, e, e, c, 0, n)
     assert np.array_equal(c, np.sqrt((pr3[mats.P_K] + 4.0 * pr3[mats.P_G] / 3.0) / rho))
@@ -308,7 +323,7 @@ def test_sound_speeds():
 @pytest.mark.parametrize("rate,T", [(1.0e3, TR), (0.5, TR), (2.0e4, TR + 0.3 * (TM - TR)), (1.0e3, 2000.0)])
 def test_flow_stress_proportional_path(rate, T):
     """Isochoric extension: q = 3G(eq − ε̄ᵖ) = σ_y(ε̄ᵖ, ε̇, T) with ε̇ = rate, T fixed (CP blank)."""
-    pt = Pt(15, mats.pack(jc(), linear()))
+    pt = Pt(15, pack(jc(), linear()))
     pt.temp[0] = T
     n_steps, eq_total = 150, 0.15
     dt = eq_total / (n_steps * rate)
@@ -327,7 +342,7 @@ def test_flow_stress_proportional_path(rate, T):
 def test_strain_rate_term_uniaxial_stress():
     """Uniaxial stress: σ_xx / (A + B ε̄ᵖ^N) = 1 + C ln max(ε̇_eff/EPSO, 1), at several rates and EPSO."""
     for rate, epso in ((1.0e3, 1.0), (1.0e5, 1.0), (1.0e3, 100.0), (50.0, 100.0)):
-        pt = Pt(15, mats.pack(jc(EPSO=epso), linear()))
+        pt = Pt(15, pack(jc(EPSO=epso), linear()))
         dt = 2.0e-3 / rate
         for n in range(30):
             pt = uniaxial_stress_step(pt, rate, dt)
@@ -345,7 +360,7 @@ def test_strain_rate_term_uniaxial_stress():
 def test_viscoplastic_rate():
     """VP = 1: every plastic step is consistent with its own plastic rate Δε̄ᵖ/Δt; steady flow at the imposed rate."""
     rate = 1.0e4
-    pt = Pt(15, mats.pack(jc(VP=1.0, B=0.0), linear()))  # perfectly plastic: steady plastic rate = rate
+    pt = Pt(15, pack(jc(VP=1.0, B=0.0), linear()))  # perfectly plastic: steady plastic rate = rate
     dt = 1e-3 / rate
     for _ in range(200):
         before = pt.epsp[0]
@@ -362,7 +377,7 @@ def test_viscoplastic_rate():
 def test_adiabatic_heating_and_thermal_softening():
     """T − TR = χ ∫σ dε̄ᵖ/(ρ CP); against the ODE dT/dε̄ᵖ = χ σ_y(ε̄ᵖ, T)/(ρ CP) integrated here (RK4)."""
     rate = 1.0e3
-    pt = Pt(15, mats.pack(jc(CP=CP_CU, C=0.0), linear()))
+    pt = Pt(15, pack(jc(CP=CP_CU, C=0.0), linear()))
     dt = 2.0e-3 / rate
     hist_ep, hist_q = [0.0], [0.0]
     for _ in range(500):
@@ -395,7 +410,7 @@ def test_adiabatic_heating_and_thermal_softening():
     assert von_mises(pt.s[0]) == pytest.approx(jc_flow(ep_end, rate, T, C=0.0), rel=1e-3)
     assert von_mises(pt.s[0]) < 0.96 * jc_flow(ep_end, rate, TR, C=0.0)  # softened
     # CP blank: no heating at all
-    cold = Pt(15, mats.pack(jc(C=0.0), linear()))
+    cold = Pt(15, pack(jc(C=0.0), linear()))
     for _ in range(50):
         cold.step(isochoric(rate), dt)
     assert cold.temp[0] == TR and cold.epsp[0] > 0
@@ -412,7 +427,7 @@ def eps_f(sstar, rate, D1=0.05, D2=0.1, D3=-1.5, D4=0.02, D5=0.0, efmin=1e-6, ts
 def test_damage_isochoric_zero_triaxiality():
     rate = 1.0e3
     ef = eps_f(0.0, rate)  # p = 0 on the isochoric path: σ* = 0
-    pt = Pt(15, mats.pack(jc(C=0.0, **DMG), linear()))
+    pt = Pt(15, pack(jc(C=0.0, **DMG), linear()))
     dt = 2.0e-3 / rate
     failed_at = None
     for n in range(120):
@@ -439,7 +454,7 @@ def test_damage_isochoric_zero_triaxiality():
 def test_damage_uniaxial_stress_triaxiality(sign):
     """Uniaxial tension (σ* = +1/3) / compression (σ* = −1/3): D = Σ Δε̄ᵖ/ε_f(σ*, ε̇), failure at D = 1."""
     rate = sign * 1.0e3
-    pt = Pt(15, mats.pack(jc(C=0.0, **DMG), linear()))
+    pt = Pt(15, pack(jc(C=0.0, **DMG), linear()))
     dt = 4.0e-3 / abs(rate)
     miner, failed_at = 0.0, None
     for n in range(200):
@@ -462,8 +477,8 @@ def test_damage_uniaxial_stress_triaxiality(sign):
 
 def test_failure_strain_floor_and_fracture_off():
     rate = 1.0e3
-    pt = Pt(15, mats.pack(jc(C=0.0, D1=1e-9, EFMIN=0.02), linear()))
-    off = Pt(15, mats.pack(jc(C=0.0), linear()))
+    pt = Pt(15, pack(jc(C=0.0, D1=1e-9, EFMIN=0.02), linear()))
+    off = Pt(15, pack(jc(C=0.0), linear()))
     for _ in range(40):
         pt.step(isochoric(rate), 1e-6)
         off.step(isochoric(rate), 1e-6)
@@ -483,7 +498,7 @@ def uniaxial_strain_closed_form(eps):
 def test_tensile_cutoff_spall_1():
     pc = -200.0
     for kind, mat in ((15, jc(A=1.0e6, PC=pc, SPALL=1.0)), (9, null(PC=pc))):
-        pt = Pt(kind, mats.pack(mat, linear()))
+        pt = Pt(kind, pack(mat, linear()))
         rate, dt = 100.0, 1e-6
         cut = 0
         for n in range(1, 41):
@@ -495,7 +510,7 @@ def test_tensile_cutoff_spall_1():
             assert not pt.failed[0]
         assert cut > 10
     # PC = 0: no tensile pressure at all
-    pt = Pt(15, mats.pack(jc(A=1.0e6, PC=0.0, SPALL=1.0), linear()))
+    pt = Pt(15, pack(jc(A=1.0e6, PC=0.0, SPALL=1.0), linear()))
     for _ in range(5):
         pt.step(np.diag([100.0, 0.0, 0.0]), 1e-6)
     assert pt.p[0] == 0.0 and pt.s[0, 0, 0] > 0
@@ -504,7 +519,7 @@ def test_tensile_cutoff_spall_1():
 @pytest.mark.parametrize("spall", [2.0, 3.0])
 def test_spall_2_and_3(spall):
     pc = -300.0
-    pt = Pt(15, mats.pack(jc(A=1.0e6, PC=pc, SPALL=spall), linear()))
+    pt = Pt(15, pack(jc(A=1.0e6, PC=pc, SPALL=spall), linear()))
     rate, dt = 100.0, 1e-6
     expected = None
     for n in range(1, 60):
@@ -527,18 +542,18 @@ def test_spall_2_and_3(spall):
 # --- MAT_NULL ---------------------------------------------------------------------------------------------
 def test_null_no_deviator_viscosity_and_erosion():
     L = np.array([[-800.0, 300.0, 0.0], [100.0, -200.0, 50.0], [0.0, -70.0, 400.0]])
-    pt = Pt(9, mats.pack(null(), gruneisen()))
+    pt = Pt(9, pack(null(), gruneisen()))
     for _ in range(20):
         pt.step(L, 1e-6)
         assert np.all(pt.s[0] == 0.0) and pt.ys[0] == 0.0 and pt.epsp[0] == 0.0
     assert pt.p[0] == pytest.approx(gr_p(pt.rho[0] / RHO - 1, RHO * pt.e[0]), rel=1e-12)
     assert np.allclose(pt.eps[0], 20 * 1e-6 * 0.5 * (L + L.T), rtol=1e-12, atol=0)
-    visc = Pt(9, mats.pack(null(MU=1.0e-3), linear()))
+    visc = Pt(9, pack(null(MU=1.0e-3), linear()))
     visc.step(L, 1e-6)
     D = 0.5 * (L + L.T)
     assert np.allclose(visc.s[0], 2.0e-3 * (D - np.trace(D) / 3 * np.eye(3)), rtol=1e-14, atol=0)
     # erosion in tension at V/V0 > TEROD
-    er = Pt(9, mats.pack(null(TEROD=1.01), linear()))
+    er = Pt(9, pack(null(TEROD=1.01), linear()))
     for n in range(1, 30):
         er.step(np.diag([1000.0, 0.0, 0.0]), 1e-6)
         assert er.failed[0] == (math.exp(n * 1e-3) > 1.01)
@@ -549,11 +564,11 @@ def test_null_no_deviator_viscosity_and_erosion():
 def test_mat003_same_bits_with_or_without_eos_state():
     rng = np.random.default_rng(11)
     n = 40
-    m3 = Material(1, 3, RHO, dict(E=E_CU, PR=NU_CU, SIGY=400.0, ETAN=1000.0, BETA=0.5, SRC=40.0, SRP=5.0,
-                                   FS=0.04, VP=1.0), G, K)
-    m1 = Material(1, 1, RHO, dict(E=E_CU, PR=NU_CU), G, K)
+    m3 = Card(3, dict(E=E_CU, PR=NU_CU, SIGY=400.0, ETAN=1000.0, BETA=0.5, SRC=40.0, SRP=5.0, FS=0.04, VP=1.0),
+              G, K)
+    m1 = Card(1, dict(E=E_CU, PR=NU_CU), G, K)
     for kind, m in ((3, m3), (1, m1)):
-        pr = mats.pack(m, linear())  # an EOS is ignored by MAT_001/MAT_003
+        pr = pack(m, linear())  # an EOS is ignored by MAT_001/MAT_003
         a, b = Pt(kind, pr, n), Pt(kind, pr, n)
         for _ in range(30):
             L = rng.normal(size=(n, 3, 3)) * 3000.0
@@ -570,7 +585,7 @@ def test_mat003_same_bits_with_or_without_eos_state():
 def test_jc_slice_only():
     rng = np.random.default_rng(5)
     n = 50
-    pt = Pt(15, mats.pack(jc(CP=CP_CU, **DMG), gruneisen()), n)
+    pt = Pt(15, pack(jc(CP=CP_CU, **DMG), gruneisen()), n)
     scale = np.linspace(1.0e3, 1.5e4, n)[:, None, None]  # some points fail, some do not
     for _ in range(20):
         L = rng.normal(size=(n, 3, 3)) * scale
@@ -635,7 +650,8 @@ def test_copper_taylor_deck_builds():
     assert mat.kind == 15 and part.eos is not None and part.eos.kind == 1 and part.count == 3800
     # validation-data §4.1 constants as Johnson-Cook: G = E/(2(1+nu)), K = E/(3(1-2nu)), A = 400, B = 100, N = 1
     assert mat.shear_modulus == pytest.approx(G, rel=1e-7) and mat.bulk_modulus == pytest.approx(K, rel=1e-12)
-    assert (mat.params["A"], mat.params["B"], mat.params["N"], mat.params["C"]) == (400.0, 100.0, 1.0, 0.0)
+    assert (mat.props[mats.P_JC_A], mat.props[mats.P_JC_B], mat.props[mats.P_JC_N], mat.props[mats.P_JC_C]) == \
+        (400.0, 100.0, 1.0, 0.0)
     assert part.mass == pytest.approx(RHO * math.pi * 3.2**2 * 32.4, rel=1e-12)
     assert np.allclose(model.particles.v, [-2.27e5, 0.0, 0.0]) and model.control.endtim == 8.0e-5
     pr = mats.pack(mat, part.eos)

@@ -92,7 +92,7 @@ def _same_model(a, b):
     for pa, pb in zip(a.parts, b.parts):
         assert (pa.pid, pa.kind, pa.start, pa.stop, pa.material.kind, pa.section) == \
                (pb.pid, pb.kind, pb.start, pb.stop, pb.material.kind, pb.section)
-        assert pa.material.params == pb.material.params and pa.h0 == pb.h0
+        assert np.array_equal(pa.material.props, pb.material.props) and pa.h0 == pb.h0
     for name in ("ids", "x", "v", "mass", "volume", "h0", "part"):
         assert np.array_equal(getattr(a.particles, name), getattr(b.particles, name)), name
     for name in ("ids", "x", "v"):
