@@ -1,0 +1,121 @@
+"""Global controls (``*CONTROL_TERMINATION/TIMESTEP/SPH/BULK_VISCOSITY/HOURGLASS/ENERGY``,
+``*SPHRUN_CONTROL_SPH``).
+
+"""
+
+from __future__ import annotations
+
+from ..deck import Entry
+from ..errors import ModelError, Where
+from ..sph import forms
+from .context import Builder
+from .model import Control
+
+FORMS_REFUSED = {9: "adaptive SPH (ASPH)", 10: "renormalised ASPH", 12: "moving-least-squares (MPP only)",
+                 13: "implicit incompressible (MPP only)", 15: "enhanced fluid", 16: "enhanced fluid renormalised"}
+
+
+def control(b: Builder, has_sph: bool) -> Control:
+    """The Control of the deck."""
+    d = b.deck
+    term = d.first("CONTROL_TERMINATION")
+    if term is None or not term["ENDTIM"] > 0.0:
+        where = term.where_of("ENDTIM") if term else Where(d.source)
+        raise ModelError("a termination time ENDTIM > 0 is required", where, "CONTROL_TERMINATION",
+                         "ENDTIM", expected="*CONTROL_TERMINATION with ENDTIM > 0 (or --endtim T)")
+    kw = {"endtim": term["ENDTIM"], "endcyc": term["ENDCYC"], "dtmin": term["DTMIN"],
+          "endeng": term["ENDENG"]}
+    _timestep(b, kw)
+    sph = d.first("CONTROL_SPH")
+    if sph is None and has_sph:
+        b.note("no *CONTROL_SPH: its defaults apply (FORM 0, NCBS 1, IDIM 3)")
+    elif sph is not None:
+        _control_sph(b, sph, kw)
+    _viscosity(b, has_sph, kw)
+    hg = d.first("CONTROL_HOURGLASS")
+    if hg is not None:
+        kw.update(ihq=hg["IHQ"] or 1, qh=hg["QH"])
+    en = d.first("CONTROL_ENERGY")
+    if en is not None:
+        kw.update(hgen=en["HGEN"], rwen=en["RWEN"])
+    return Control(**kw)
+
+
+def _timestep(b: Builder, kw: dict) -> None:
+    ts = b.deck.first("CONTROL_TIMESTEP")
+    tssfac = 0.9
+    if ts is not None:
+        tssfac = ts["TSSFAC"]
+        if tssfac == 0.0:
+            tssfac = 0.9
+            b.note("CONTROL_TIMESTEP TSSFAC = 0 -> 0.90 (LS-DYNA's default)")
+        if tssfac < 0.0:
+            b.unsupported(ts, "TSSFAC", "TSSFAC < 0 (scale-factor curve)", ignorable=False)
+        if ts["DT2MS"] != 0.0:
+            b.unsupported(ts, "DT2MS", "mass scaling (DT2MS)")
+        if ts["LCTM"]:
+            b.unsupported(ts, "LCTM", "a maximum-time-step curve (LCTM)")
+        kw.update(dtinit=ts["DTINIT"], erode=ts["ERODE"])
+    else:
+        b.note("no *CONTROL_TIMESTEP: TSSFAC = 0.90")
+    kw["tssfac"] = tssfac
+
+
+def _control_sph(b: Builder, sph: Entry, kw: dict) -> None:
+    if sph["IDIM"] in (2, -2):
+        raise sph.error("2D plane-strain and axisymmetric SPH (IDIM 2, -2) are not implemented yet",
+                        "IDIM", expected="IDIM 3", cls=ModelError)
+    if sph["FORM"] in FORMS_REFUSED:
+        raise sph.error(f"FORM {sph['FORM']} ({FORMS_REFUSED[sph['FORM']]}) is out of sphrun's scope",
+                        "FORM", expected="FORM 0, 1, 2, 3, 5 or 6", cls=ModelError)
+    if sph["FORM"] in forms.REFUSED:
+        raise sph.error(forms.REFUSED[sph["FORM"]], "FORM", expected="FORM 0, 1, 2, 3, 5 or 6", cls=ModelError)
+    if sph["FORM"] in forms.SPECS:
+        b.note(f"CONTROL_SPH FORM {sph['FORM']}: {forms.FORM_NAMES[sph['FORM']]}")
+    for sec in b.deck.find("SECTION_SPH"):  # SECTION_SPH SPHKERN remarks: warn and run
+        why = forms.kernel_conflict(sph["FORM"], sec["SPHKERN"])
+        if why:
+            from ..log import warn
+
+            warn(f"{sec.where_of('SPHKERN')}: {why}")
+            b.note(f"section {sec['SECID']}: {why}")
+    if sph["BOXID"]:
+        b.unsupported(sph, "BOXID", "SPH activation box (BOXID)")
+    if sph["ISHIFT"]:
+        b.unsupported(sph, "ISHIFT", "particle shifting (ISHIFT)")
+    if sph["IAVIS"] == 1:
+        b.unsupported(sph, "IAVIS", "the solid-element bulk viscosity for SPH (IAVIS = 1); sphrun uses "
+                      "the Monaghan viscosity (IAVIS = 0)")
+    kw.update(ncbs=sph["NCBS"], sph_death=sph["DT"], idim=sph["IDIM"], nmneigh=sph["NMNEIGH"],
+              form=sph["FORM"], sph_start=sph["START"], maxv=sph["MAXV"], cont=sph["CONT"],
+              deriv=sph["DERIV"], ini=sph["INI"], ierod=sph["IEROD"], icont=sph["ICONT"],
+              iavis=sph["IAVIS"], isymp=sph["ISYMP"], ithk=sph["ITHK"])
+    if sph["DERIV"] == 1:
+        b.note("CONTROL_SPH DERIV = 1: the printed law is dimensionally inconsistent; sphrun "
+               "implements the form documented in docs (sph-theory §6)")
+
+
+def _viscosity(b: Builder, has_sph: bool, kw: dict) -> None:
+    d = b.deck
+    bv = d.first("CONTROL_BULK_VISCOSITY")
+    q1, q2 = (bv["Q1"], bv["Q2"]) if bv is not None else (1.5, 0.06)
+    kw.update(q1=q1, q2=q2)
+    ext = d.first("SPHRUN_CONTROL_SPH")
+    alpha = ext["ALPHA"] if ext is not None and ext["ALPHA"] is not None else q2
+    beta = ext["BETA"] if ext is not None and ext["BETA"] is not None else q1
+    src = "SPHRUN_CONTROL_SPH" if ext is not None and (ext["ALPHA"] is not None or ext["BETA"] is not None) \
+        else "CONTROL_BULK_VISCOSITY Q2/Q1" + ("" if bv is not None else " defaults")
+    if has_sph:
+        b.note(f"SPH artificial viscosity (Monaghan): alpha = {alpha:g}, beta = {beta:g} (from {src})")
+    kw.update(av_alpha=alpha, av_beta=beta)
+    if ext is not None:
+        if ext["ASEPS"] > 0.0 and has_sph:
+            b.note(f"SPH artificial stress (Monaghan 2000; Gray, Monaghan & Swift 2001): epsilon = "
+                   f"{ext['ASEPS']:g}, n = {ext['ASN']:g}, W(r)/W(particle spacing) with the pair's mean h; "
+                   "acts on tensile principal stresses only"
+                   + ("; WARNING: epsilon above 0.5 made the tensile test case unstable (ASEPS = 1: the "
+                      "energy ratio explodes); Gray et al. use 0.3" if ext["ASEPS"] > 0.5 else ""))
+        if ext["XSPH"] > 0.0 and has_sph:
+            b.note(f"XSPH (Monaghan 1989): particles move with v + {ext['XSPH']:g} sum_j m_j/rho_ij (v_j - v_i) "
+                   "W_ij; momentum and energies use v")
+        kw.update(as_eps=ext["ASEPS"], as_n=ext["ASN"], xsph=ext["XSPH"])
