@@ -6,7 +6,9 @@ and field that caused them (:class:`~sphrun.errors.ModelError`, exit code 2).
 
 The build, in order (one module each; sources: LS-DYNA keyword reference, conventions page):
 
-* :mod:`.controls` — the CONTROL_* cards into ``Control``;
+* :mod:`.controls` — the CONTROL_* cards into ``Control``, and the SPH formulation (CONTROL_SPH
+  FORM) resolved once into ``Model.formulation`` (a :class:`sphrun.sph.forms.FormSpec`; None without
+  SPH parts); a FORM sphrun does not run is refused there;
 * :mod:`.library` — curves, sections, EOS and materials. Materials are resolved by their model in
   :mod:`sphrun.materials.registry` (translation, the one validation, the packed property vector
   ``Material.props``): G = E/(2(1+ν)), K = E/(3(1−2ν)); with an EOS (MAT_NULL, MAT_JOHNSON_COOK) K is
@@ -50,7 +52,7 @@ def build_model(deck: Deck, lenient: bool = False) -> Model:
     """Turn a Deck into a Model (see the module docstring); raises ModelError for inconsistent input."""
     b = Builder(deck, lenient)
     sph_secs = {e["SECID"] for e in deck.find("SECTION_SPH")}
-    control = controls.control(b, has_sph=any(p["SECID"] in sph_secs for p in deck.find("PART")))
+    control, formulation = controls.control(b, has_sph=any(p["SECID"] in sph_secs for p in deck.find("PART")))
     curves = library.curves(b)
     sections = library.sections(b)
     eoss, eos_entries = library.equations_of_state(b)
@@ -73,7 +75,7 @@ def build_model(deck: Deck, lenient: bool = False) -> Model:
         if e.schema.effect == "noeffect":
             b.note(f"*{e.full_name} (line {e.where.line}): accepted, no effect in sphrun")
     return Model(deck.title, control, parts, particles, nodes, hexes, walls, symmetry, spc, curves, outputs,
-                 b.notes, deck.source)
+                 b.notes, deck.source, formulation)
 
 
 def stable_dt(model: Model) -> tuple[float, str]:

@@ -1,6 +1,16 @@
 """Global controls (``*CONTROL_TERMINATION/TIMESTEP/SPH/BULK_VISCOSITY/HOURGLASS/ENERGY``,
-``*SPHRUN_CONTROL_SPH``).
+``*SPHRUN_CONTROL_SPH``) and the SPH formulation, each resolved once.
 
+The formulation (CONTROL_SPH FORM) becomes ``Model.formulation``, the :class:`sphrun.sph.forms.FormSpec`
+the pair loops read, decided here by :func:`sphrun.sph.forms.spec`:
+
+* a model with SPH parts (a ``*PART`` whose section is a ``*SECTION_SPH``): a FORM sphrun does not
+  run (4; 7 and 8, not implemented yet; 9, 10, 12, 13, 15, 16, out of scope) is a ModelError at
+  CONTROL_SPH FORM (exit code 2, ``--lenient`` does not change it: the solver cannot run without a
+  formulation), so ``sphrun check`` and ``sphrun run`` agree;
+* a model without SPH parts: CONTROL_SPH has nothing to act on, as in LS-DYNA, which runs a pure
+  FEM deck whatever its CONTROL_SPH says; FORM is accepted, recorded as having no effect, and
+  ``Model.formulation`` is None.
 """
 
 from __future__ import annotations
@@ -11,12 +21,9 @@ from ..sph import forms
 from .context import Builder
 from .model import Control
 
-FORMS_REFUSED = {9: "adaptive SPH (ASPH)", 10: "renormalised ASPH", 12: "moving-least-squares (MPP only)",
-                 13: "implicit incompressible (MPP only)", 15: "enhanced fluid", 16: "enhanced fluid renormalised"}
 
-
-def control(b: Builder, has_sph: bool) -> Control:
-    """The Control of the deck."""
+def control(b: Builder, has_sph: bool) -> tuple[Control, forms.FormSpec | None]:
+    """The Control of the deck and the resolved formulation (None without SPH parts)."""
     d = b.deck
     term = d.first("CONTROL_TERMINATION")
     if term is None or not term["ENDTIM"] > 0.0:
@@ -27,10 +34,12 @@ def control(b: Builder, has_sph: bool) -> Control:
           "endeng": term["ENDENG"]}
     _timestep(b, kw)
     sph = d.first("CONTROL_SPH")
+    formulation = None
     if sph is None and has_sph:
         b.note("no *CONTROL_SPH: its defaults apply (FORM 0, NCBS 1, IDIM 3)")
+        formulation = formulation_of(b, None, has_sph)
     elif sph is not None:
-        _control_sph(b, sph, kw)
+        formulation = _control_sph(b, sph, has_sph, kw)
     _viscosity(b, has_sph, kw)
     hg = d.first("CONTROL_HOURGLASS")
     if hg is not None:
@@ -38,7 +47,23 @@ def control(b: Builder, has_sph: bool) -> Control:
     en = d.first("CONTROL_ENERGY")
     if en is not None:
         kw.update(hgen=en["HGEN"], rwen=en["RWEN"])
-    return Control(**kw)
+    return Control(**kw), formulation
+
+
+def formulation_of(b: Builder, sph: Entry | None, has_sph: bool) -> forms.FormSpec | None:
+    """CONTROL_SPH FORM (0 without the card) as a FormSpec; see the module docstring for the rules."""
+    form = sph["FORM"] if sph is not None else 0
+    try:
+        spec = forms.spec(form)
+    except ValueError as exc:
+        if has_sph:
+            raise sph.error(str(exc), "FORM", expected=forms.EXPECTED, cls=ModelError) from None
+        b.note(f"CONTROL_SPH FORM {form}: no effect, the model has no SPH parts (sphrun does not run this FORM: "
+               "a deck with SPH parts is refused)")
+        return None
+    if sph is not None:
+        b.note(f"CONTROL_SPH FORM {form}: {forms.FORM_NAMES[form]}")
+    return spec if has_sph else None
 
 
 def _timestep(b: Builder, kw: dict) -> None:
@@ -61,17 +86,11 @@ def _timestep(b: Builder, kw: dict) -> None:
     kw["tssfac"] = tssfac
 
 
-def _control_sph(b: Builder, sph: Entry, kw: dict) -> None:
+def _control_sph(b: Builder, sph: Entry, has_sph: bool, kw: dict) -> forms.FormSpec | None:
     if sph["IDIM"] in (2, -2):
         raise sph.error("2D plane-strain and axisymmetric SPH (IDIM 2, -2) are not implemented yet",
                         "IDIM", expected="IDIM 3", cls=ModelError)
-    if sph["FORM"] in FORMS_REFUSED:
-        raise sph.error(f"FORM {sph['FORM']} ({FORMS_REFUSED[sph['FORM']]}) is out of sphrun's scope",
-                        "FORM", expected="FORM 0, 1, 2, 3, 5 or 6", cls=ModelError)
-    if sph["FORM"] in forms.REFUSED:
-        raise sph.error(forms.REFUSED[sph["FORM"]], "FORM", expected="FORM 0, 1, 2, 3, 5 or 6", cls=ModelError)
-    if sph["FORM"] in forms.SPECS:
-        b.note(f"CONTROL_SPH FORM {sph['FORM']}: {forms.FORM_NAMES[sph['FORM']]}")
+    formulation = formulation_of(b, sph, has_sph)
     for sec in b.deck.find("SECTION_SPH"):  # SECTION_SPH SPHKERN remarks: warn and run
         why = forms.kernel_conflict(sph["FORM"], sec["SPHKERN"])
         if why:
@@ -93,6 +112,7 @@ def _control_sph(b: Builder, sph: Entry, kw: dict) -> None:
     if sph["DERIV"] == 1:
         b.note("CONTROL_SPH DERIV = 1: the printed law is dimensionally inconsistent; sphrun "
                "implements the form documented in docs (sph-theory §6)")
+    return formulation
 
 
 def _viscosity(b: Builder, has_sph: bool, kw: dict) -> None:

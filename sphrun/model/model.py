@@ -25,6 +25,7 @@ from ..materials import registry as _materials
 from ..materials.eos import EOS_NAMES  # noqa: F401  (re-exported)
 from ..materials.layout import (EOS_GRUNEISEN, EOS_LINEAR_POLYNOMIAL, EOS_NONE, MAT_ELASTIC,  # noqa: F401
                                 MAT_JOHNSON_COOK, MAT_NULL, MAT_PLASTIC_KINEMATIC)
+from ..sph.forms import FormSpec
 
 MATERIAL_NAMES = {m.kind: m.label for m in _materials.models()}
 
@@ -277,6 +278,9 @@ class Model:
     outputs: Outputs
     interpretations: list[str]
     source: str = ""
+    #: the SPH formulation (CONTROL_SPH FORM) resolved once by the builder; None when the model has no
+    #: SPH parts (FORM then has no effect, sphrun.model.controls)
+    formulation: FormSpec | None = None
 
     def part(self, pid: int) -> Part:
         for p in self.parts:
