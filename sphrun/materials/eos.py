@@ -250,10 +250,10 @@ class EosMaterialModel(MaterialModel):
     def check_state(self, props, rho, rho0, e, temp, damage) -> None:
         """The arrays and the packed EOS the update needs (ValueError otherwise)."""
         if rho is None or rho0 is None or e is None or temp is None or damage is None:
-            raise ValueError(f"sphrun.materials: {self.keyword} update: MAT_NULL/MAT_JOHNSON_COOK need rho, rho0, "
-                             "e, temp, damage")
+            raise ValueError(f"sphrun.materials.update: the EOS materials ({self.keyword}) need rho, rho0, e, temp "
+                             "and damage")
         if props[P_EOS_TYPE] not in EOS_TYPES:
-            raise ValueError(f"sphrun.materials: {self.keyword}: props carry no equation of state "
+            raise ValueError(f"sphrun.materials.update: {self.keyword}: props carry no equation of state "
                              "(pack the material with its EOS)")
 
     def sound_speeds(self, props, rho, rho0, e, p, c, start, stop) -> None:
