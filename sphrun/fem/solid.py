@@ -15,9 +15,9 @@ x^n, v^(n−½), σ^n, a^n):
    moving wall solves its velocity with the SPH particles and the nodes it tracks together);
 4. ``drift``: x^(n+1) = x^n + Δt v^(n+½);
 5. ``rate_pass``: L at x^(n+½) = x^(n+1) − ½Δt v^(n+½), bulk viscosity q^(n+½), σ^(n+1) by the shared
-   material update per solid part (:func:`sphrun.materials.update`, Jaumann rate + return mapping;
+   material update per solid part (the part's model of :mod:`sphrun.materials.registry`, Jaumann rate + return mapping;
    the EOS materials MAT_009/MAT_015 also get ρ^(n+1) = m_e/V(x^(n+1)), ρ0, e^n = E_e/m_e, the
-   temperature and the damage, and their current wave speed (:func:`sphrun.materials.sound_speeds`)
+   temperature and the damage, and their current wave speed (its ``sound_speeds``)
    replaces sqrt((K + 4G/3)/ρ) in the bulk viscosity, hourglass and time step as ρc² per element);
    internal energy (mid-point rule)
 
@@ -45,7 +45,8 @@ import math
 
 import numpy as np
 
-from .. import materials
+from ..materials import registry
+from ..materials.layout import P_G, P_K
 from ..contact.rigidwall import wall_point
 from ..errors import SolverError
 from ..solver.body import NullTimer
@@ -106,8 +107,6 @@ class FEMBody:
         for part in model.solid_parts:
             sl = slice(part.start, part.stop)
             mat = part.material
-            if mat.kind not in materials.IMPLEMENTED:
-                raise SolverError(f"part {part.pid}: {mat.name} is not implemented in the solver yet")
             ihq = int(part.hourglass[0]) or 1
             if ihq not in hex8.IHQ_IMPLEMENTED:
                 raise SolverError(f"part {part.pid}: hourglass type IHQ {ihq} is not implemented "
@@ -116,11 +115,12 @@ class FEMBody:
             self.qm[sl] = part.hourglass[1]
             self.q1[sl] = part.bulk_viscosity[0]
             self.q2[sl] = part.bulk_viscosity[1]
-            props = materials.pack(mat, part.eos)
-            self.modulus[sl] = props[materials.P_K] + 4.0 * props[materials.P_G] / 3.0
+            model_ = registry.get(mat.kind)
+            props = np.array(mat.props, dtype=np.float64)  # writable copy of what the builder packed
+            self.modulus[sl] = props[P_K] + 4.0 * props[P_G] / 3.0
             rho0[sl] = mat.rho
             self.part_of[sl] = part.pid
-            self.props.append((part, props))
+            self.props.append((part, model_, props))
             self.notes.append(_part_note(part, ihq))
         self.exact = (self.ihq == 3) | (self.ihq == 5)
         self.notes.append("solid parts: hourglass energy is always computed and kept in the energy balance "
@@ -154,9 +154,10 @@ class FEMBody:
         self.damage = np.zeros(E)
         self.cbuf = np.zeros(E)
         self.vol_end = np.zeros(E)
-        self.eos_parts = [(part, props) for part, props in self.props if part.material.kind in materials.EOS_KINDS]
-        for part, props in self.props:
-            self.temp[part.start:part.stop] = materials.initial_temperature(part.material.kind, props)
+        self.eos_parts = [item for item in self.props if item[1].uses_eos]
+        for part, mat, props in self.props:  # the material's own state arrays (back stress, temperature, damage)
+            for name, value in mat.initial_state(props).items():
+                getattr(self, name)[part.start:part.stop] = value
         # masses: lumped from the exact initial volumes; the density uses the element's own volume measure
         x0 = np.ascontiguousarray(nodes.x, dtype=np.float64)
         v0m = np.zeros(E)
@@ -227,17 +228,15 @@ class FEMBody:
             hex8.volumes(st.nx, self.hexn, self.exact, self.X, self.B, self.vol_end)
             np.divide(self.rhov0, self.vol_end, out=st.hrho, where=act)
             np.divide(self.ie, self.rhov0, out=self.e_spec)
-        for part, props in self.props:
-            materials.update(part.material.kind, props, float(dt), self.L, st.hs, st.hp, st.hepsp, self.back,
-                             self.eps, self.yield_stress, self.failed, part.start, part.stop, st.hrho, self.rho0,
-                             self.e_spec, self.temp, self.damage)
+        for part, mat, props in self.props:
+            mat.update(props, float(dt), self.L, st.hs, st.hp, st.hepsp, self.back, self.eps, self.yield_stress,
+                       self.failed, part.start, part.stop, st.hrho, self.rho0, self.e_spec, self.temp, self.damage)
         hex8.internal_energy(float(dt), self.vol, self.w_old, st.hs, st.hp, self.qv_old, self.qv, self.L, act,
                              self.ie)
-        for part, props in self.eos_parts:  # the current-state wave speed, carried as rho c^2 per element
+        for part, mat, props in self.eos_parts:  # the current-state wave speed, carried as rho c^2 per element
             sl = slice(part.start, part.stop)
             np.divide(self.ie[sl], self.rhov0[sl], out=self.e_spec[sl])
-            materials.sound_speeds(part.material.kind, props, st.hrho, self.rho0, self.e_spec, st.hp, self.cbuf,
-                                   part.start, part.stop)
+            mat.sound_speeds(props, st.hrho, self.rho0, self.e_spec, st.hp, self.cbuf, part.start, part.stop)
             self.modulus[sl] = st.hrho[sl] * self.cbuf[sl] ** 2
         newly = self.failed & act
         if newly.any():

@@ -38,7 +38,6 @@ import numpy as np
 from ..contact.constraints import Constraints
 from ..errors import SolverError
 from ..model.model import Model
-from ..sph import forms
 from .body import NullTimer
 from .state import PartSums, State, WallState
 
@@ -71,14 +70,10 @@ class Integrator:
         st.endtim = c.endtim
         self.state = st
         self.bodies = []
-        if len(model.particles):
-            try:  # the FORM is resolved once into the switches the pair passes read
-                form = forms.spec(c.form)
-            except ValueError as exc:
-                raise SolverError(str(exc)) from None
+        if len(model.particles):  # the formulation was resolved (or refused) once, by model.build
             from ..sph.body import SPHBody
 
-            self.bodies.append(SPHBody(model, st, form))
+            self.bodies.append(SPHBody(model, st, model.formulation))
         if len(model.hexes):
             from ..fem.solid import FEMBody
 

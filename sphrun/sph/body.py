@@ -29,9 +29,8 @@ import math
 
 import numpy as np
 
-from .. import materials
+from ..materials import registry
 from ..contact.rigidwall import rest_velocity, wall_point
-from ..errors import SolverError
 from ..model.model import SPH
 from ..solver.body import NullTimer
 from ..solver.state import StepLimit
@@ -66,15 +65,14 @@ class SPHBody:
         self.props = []
         for p in model.sph_parts:
             sl = slice(p.start, p.stop)
-            if p.material.kind not in materials.IMPLEMENTED:
-                raise SolverError(f"part {p.pid}: {p.material.name} is not implemented in the solver yet")
             self.kid[sl] = p.section.kernel
             self.hmin[sl] = p.section.hmin * p.h0
             self.hmax[sl] = p.section.hmax * p.h0
             self.start_t[sl] = max(p.section.start, c.sph_start)
             self.death_t[sl] = min(p.section.death, c.sph_death)
             self.part_ids[sl] = p.pid
-            self.props.append((p, materials.pack(p.material, p.eos)))
+            # the part's material model (registry) and a writable copy of the props the builder packed
+            self.props.append((p, registry.get(p.material.kind), np.array(p.material.props, dtype=np.float64)))
         self.thick = 0.5 * P.spacing  # contact thickness: half the particle spacing (generator pitch)
         self.spacing = P.spacing.copy()
         st = state
@@ -99,8 +97,9 @@ class SPHBody:
         self.failed = np.zeros(n, dtype=bool)
         self.temp = np.zeros(n)  # temperature (MAT_015 with CP > 0; TR initially)
         self.damage = np.zeros(n)  # Johnson-Cook damage
-        for p, props in self.props:
-            self.temp[p.start:p.stop] = materials.initial_temperature(p.material.kind, props)
+        for p, mat, props in self.props:  # the material's own state arrays (back stress, temperature, damage)
+            for name, value in mat.initial_state(props).items():
+                getattr(self, name)[p.start:p.stop] = value
         self.L = np.zeros((n, 3, 3))
         self.heat = np.zeros(n)
         self._w_old = np.zeros(n)
@@ -152,9 +151,9 @@ class SPHBody:
 
     def sound_speed(self) -> None:
         st = self.state
-        for p, props in self.props:
+        for p, mat, props in self.props:
             # plane-wave speed (or the EOS speed) at the current state, per part
-            materials.sound_speeds(p.material.kind, props, st.rho, self.rho0, st.e, st.p, self.c, p.start, p.stop)
+            mat.sound_speeds(props, st.rho, self.rho0, st.e, st.p, self.c, p.start, p.stop)
 
     def stable_dt(self, t: float) -> tuple[float, StepLimit]:
         st = self.state
@@ -199,10 +198,9 @@ class SPHBody:
         steps.stress_power(n, st.s, st.p, L, w_old)
         steps.advance_density(n, inter, L, dt, st.rho)
         tm.mark("state")
-        for part, props in self.props:
-            materials.update(part.material.kind, props, dt, L, st.s, st.p, st.epsp, self.back, st.eps,
-                             st.yield_stress, self.failed, part.start, part.stop, st.rho, self.rho0, st.e,
-                             self.temp, self.damage)
+        for part, mat, props in self.props:
+            mat.update(props, dt, L, st.s, st.p, st.epsp, self.back, st.eps, st.yield_stress, self.failed,
+                       part.start, part.stop, st.rho, self.rho0, st.e, self.temp, self.damage)
         tm.mark("material")
         if not self.deriv0:  # DERIV 1 (before the clamp in advance_energy_and_h)
             trL = L[:, 0, 0] + L[:, 1, 1] + L[:, 2, 2]

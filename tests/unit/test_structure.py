@@ -26,12 +26,8 @@ PKG = ROOT / "sphrun"
 
 MAX_FUNCTION_LINES = 150
 MAX_CLASS_LINES = 300
-# Today's violators of the size limits, pending the physics-core split (design.md §6) that other
-# work is doing now. Remove an entry when its function or class is split (the test fails until the
-# entry is removed); never add one.
-SIZE_ALLOWLIST = {
-    "sphrun/model/build.py:build_model",  # 318 lines
-}
+# Known violators of the size limits (may only shrink; empty since the physics-core split)
+SIZE_ALLOWLIST: set[str] = set()
 
 
 def modules(pkg: Path) -> dict[str, Path]:
