@@ -106,7 +106,7 @@ def _cloud(seed, n=3, velocity="affine"):
 def _run(model, observer=None):
     r = SPHRun(model)
     res = r.run(observer=observer)
-    assert res.stop_reason == "endcyc"
+    assert res.stop_reason == "endcyc"  # the deck's ENDCYC ends the run (ENDTIM 1 s is never reached)
     return r.state
 
 
@@ -146,37 +146,39 @@ def test_pair_in_tension_gets_the_gray_monaghan_swift_acceleration(eps, n):
     # the step's positions, stresses, densities and h are those of the run without: the stress was zero
     # at t = 0, so the artificial stress had nothing to act on before this force pass
     for name in ("x", "s", "p", "rho", "h"):
-        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name  # the same step in both runs
     acc, R, lam = expected_artificial_acceleration(b, on.particles.mass, on.particles.spacing, eps, n)
     for i in range(2):
         # uniaxial strain along the pair axis (an isotropic elastic step): principal axis N_AXIS, and
         # lateral / axial principal stress = λ/(λ + 2G) = ν/(1 − ν), both tensile
         sig = b.s[i] - b.p[i] * np.eye(3)
         axial = N_AXIS @ sig @ N_AXIS
+        # σ n = σ_nn n: the pair axis is a principal axis
         assert np.allclose(sig @ N_AXIS, axial * N_AXIS, rtol=0, atol=1e-12 * axial)
         assert lam[i][0] == pytest.approx(PR / (1 - PR) * axial, rel=1e-9) and axial > 1.0  # MPa
         # R: -ε σ'/ρ² on every tensile principal stress, rotated back (off-axis: non-zero off-diagonals)
         ref = -eps / b.rho[i] ** 2 * (lam[i][0] * (np.eye(3) - np.outer(N_AXIS, N_AXIS))
                                       + axial * np.outer(N_AXIS, N_AXIS))
+        # R = -ε σ'/ρ² per tensile principal stress, rotated back (sph-theory §9)
         assert np.allclose(R[i], ref, rtol=0, atol=1e-12 * np.abs(ref).max())
-        assert abs(R[i][0, 1]) > 0.1 * np.abs(R[i]).max()
+        assert abs(R[i][0, 1]) > 0.1 * np.abs(R[i]).max()  # skew axis: the rotation back to x, y, z matters
     da = b.a - a.a
     # the extra acceleration is the hand sum (1e-10: the two runs' force loops add in another order,
     # 1e-12 of the stress term, architecture.md)
     assert np.abs(da - acc).max() <= 1e-10 * np.abs(acc).max()
-    assert np.abs(acc).max() > 1e-3 * np.abs(a.a).max()
+    assert np.abs(acc).max() > 1e-3 * np.abs(a.a).max()  # the term is far above the round-off bound used
     # a short-range repulsion against the tension's pull (Monaghan 2000: it counters the clumping of the
     # tensile instability): particle 2 (at +N_AXIS) is pushed along +N_AXIS, while the stress term pulls back
     assert acc[0] @ N_AXIS < 0 < acc[1] @ N_AXIS and a.a[1] @ N_AXIS < 0
     # and it reaches the motion: v^1 = v^(1/2) + ½Δt a^1, the same Δt in both runs
     dt = TSSFAC * CSLH * 1.0 / (C0 + 1000.0)  # h0 = CSLH x nearest distance (1 mm); |v| = 1000
     assert b.dt == pytest.approx(dt, rel=1e-14) and a.dt == b.dt
+    # v^1 = v^(1/2) + ½Δt a^1 (solver/loop.py step 7)
     assert np.abs((b.v - a.v) - 0.5 * dt * acc).max() <= 1e-10 * np.abs(0.5 * dt * acc).max()
-    assert np.abs(mass_momentum(on, b) - mass_momentum(off, a)).max() <= 1e-12 * np.abs(on.particles.mass[0] * a.v).max()
-
-
-def mass_momentum(model, st):
-    return (model.particles.mass[:, None] * st.v).sum(axis=0)
+    # the pair term is antisymmetric: no net force, so both runs keep the same momentum (round-off)
+    m = on.particles.mass[:, None]
+    # antisymmetric pair term: no net force
+    assert np.abs((m * b.v).sum(axis=0) - (m * a.v).sum(axis=0)).max() <= 1e-12 * (m * np.abs(a.v)).sum()
 
 
 def test_pair_in_compression_gets_no_artificial_stress():
@@ -188,7 +190,7 @@ def test_pair_in_compression_gets_no_artificial_stress():
     assert lam.max() < -1.0  # MPa: compressive in every direction (ν/(1-ν) > 0 of the axial stress)
     assert np.abs(a.a).max() > 0  # the pair does push itself apart
     for name in ("x", "v", "a", "s", "p", "e"):
-        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name  # bit for bit: R = 0 adds exact zeros
 
 
 def test_cloud_with_tension_and_compression_gets_the_hand_sum():
@@ -202,7 +204,7 @@ def test_cloud_with_tension_and_compression_gets_the_hand_sum():
     assert np.all(on.particles.spacing == PITCH)  # the particle spacing of a generated box is its pitch
     a, b = _run(off), _run(on)
     for name in ("x", "s", "p", "rho", "h"):
-        assert np.array_equal(getattr(a, name), getattr(b, name)), name
+        assert np.array_equal(getattr(a, name), getattr(b, name)), name  # the same step in both runs
     acc, R, lam = expected_artificial_acceleration(b, on.particles.mass, on.particles.spacing, 0.3, 4.0)
     # mixed states: some principal stresses tensile, some compressive (R acts only on the former)
     assert (lam > 1.0).any() and (lam < -1.0).any()
@@ -210,10 +212,12 @@ def test_cloud_with_tension_and_compression_gets_the_hand_sum():
     assert np.abs(da - acc).max() <= 1e-10 * np.abs(acc).max()  # summation order, see above
     # an R built from every principal stress (compressive ones too) would be measurably different
     acc_all = expected_artificial_acceleration(b, on.particles.mass, on.particles.spacing, 0.3, 4.0, False)[0]
+    # tension-only R is distinguishable from an all-stress R
     assert np.abs(acc_all - acc).max() > 1e-3 * np.abs(acc).max()
-    assert np.abs(acc).max() > 1e-3 * np.abs(a.a).max()
+    assert np.abs(acc).max() > 1e-3 * np.abs(a.a).max()  # the term is far above the round-off bound used
     # antisymmetric pair terms: the artificial stress adds no net force (momentum exact, round-off)
     m = on.particles.mass
+    # antisymmetric pair terms: Σ m Δa = 0
     assert np.abs((m[:, None] * da).sum(axis=0)).max() <= 1e-12 * (m[:, None] * np.abs(da)).sum()
 
 
@@ -240,7 +244,7 @@ def test_xsph_first_drift_is_the_smoothed_velocity():
     st = _run(model)
     h0 = CSLH * PITCH  # LS-DYNA's h0: CSLH × the largest nearest-neighbour distance (the pitch)
     dt = TSSFAC * h0 / (C0 + np.linalg.norm(v0, axis=1).max())
-    assert st.dt == pytest.approx(dt, rel=1e-14)
+    assert st.dt == pytest.approx(dt, rel=1e-14)  # Δt = TSSFAC h0/(c0 + max|v0|), deck constants
     dv = expected_xsph(x0, v0, mass, np.full(N, RO), np.full(N, h0), 0.5)
     disp = st.x - x0
     ref = dt * (v0 + dv)
@@ -250,6 +254,7 @@ def test_xsph_first_drift_is_the_smoothed_velocity():
     # the XSPH drift conserves linear momentum: Σ m Δv = 0, so the centre of mass moves with P/M
     assert np.abs((mass[:, None] * dv).sum(axis=0)).max() <= 1e-13 * (mass[:, None] * np.abs(dv)).sum()
     com = (mass[:, None] * disp).sum(axis=0) / mass.sum()
+    # Σ m Δv = 0: the centre of mass moves with P/M
     assert np.abs(com - dt * (mass[:, None] * v0).sum(axis=0) / mass.sum()).max() <= 1e-10 * np.abs(ref).max()
     # momentum and kinetic energy use v itself, not the smoothed velocity: v^1 = v^(1/2) + ½Δt a^1
     assert np.array_equal(st.v, v0 + 0.5 * st.dt * st.a)
@@ -275,9 +280,11 @@ def test_xsph_second_drift_uses_x1_and_v_three_halves():
     v32 = v0 + 0.5 * (seen["dt"] + dt2) * seen["a"]
     dv = expected_xsph(seen["x"], v32, mass, seen["rho"], seen["h"], 0.5)
     ref = dt2 * (v32 + dv)
+    # x^2 = x^1 + Δt2 (v^(3/2) + Δv(x^1, v^(3/2)))
     assert np.abs((st.x - seen["x"]) - ref).max() <= 1e-10 * np.abs(ref).max()
     # the alternative wirings are measurably different: with v^1 instead of v^(3/2) ...
     wrong = dt2 * (v32 + expected_xsph(seen["x"], seen["v"], mass, seen["rho"], seen["h"], 0.5))
+    # v^1 in place of v^(3/2) would miss the bound by far
     assert np.abs(wrong - ref).max() > 1e2 * 1e-10 * np.abs(ref).max()
 
 
@@ -293,8 +300,8 @@ def test_xsph_leaves_spc_dofs_alone():
     dv = expected_xsph(x0, vh, model.particles.mass, np.full(N, RO), np.full(N, CSLH * PITCH), 0.5)
     dv[0, 0] = 0.0  # SPC dofs get no correction (architecture.md)
     ref = st.dt * (vh + dv)
-    assert st.x[0, 0] == x0[0, 0]
-    assert np.abs((st.x - x0) - ref).max() <= 1e-10 * np.abs(ref).max()
+    assert st.x[0, 0] == x0[0, 0]  # DOFX fixed: neither v_x nor the XSPH correction moves it
+    assert np.abs((st.x - x0) - ref).max() <= 1e-10 * np.abs(ref).max()  # x^1 = x^0 + Δt (v + Δv), hand sums above
 
 
 def test_xsph_off_is_the_plain_drift():
@@ -302,7 +309,7 @@ def test_xsph_off_is_the_plain_drift():
     body, x0, v0 = _cloud(11, velocity="random")
     st = _run(_deck(body, ALPHA=0.0, BETA=0.0))
     ref = st.dt * v0
-    assert np.abs((st.x - x0) - ref).max() <= 1e-10 * np.abs(ref).max()
+    assert np.abs((st.x - x0) - ref).max() <= 1e-10 * np.abs(ref).max()  # x^1 = x^0 + Δt (v + Δv), hand sums above
 
 
 # ------------------------------------------------------------------ longer runs: conservation laws
@@ -323,7 +330,7 @@ def _block(cyc=150, form=0, omega=5.0e3, aseps=0.3, xsph=0.0):
                                      name="block.yaml"))
     r = SPHRun(m)
     res = r.run()
-    assert res.stop_reason == "endcyc"
+    assert res.stop_reason == "endcyc"  # the deck's ENDCYC ends the run (ENDTIM 1 s is never reached)
     return m, r
 
 
@@ -339,7 +346,7 @@ def test_free_spinning_block_keeps_its_momentum_with_artificial_stress_and_xsph(
     p0 = np.array([3000.0, -1000.0, 0.0]) * M  # the spin about the centre carries no momentum
     p1 = (mass[:, None] * st.v).sum(axis=0)
     scale = (mass[:, None] * np.abs(st.v)).sum(axis=0).max()
-    assert np.abs(p1 - p0).max() <= 1e-12 * scale
+    assert np.abs(p1 - p0).max() <= 1e-12 * scale  # no external force: momentum M V conserved to round-off
     # the spin put the block in tension: the artificial stress was active somewhere
     sig = st.s - st.p[:, None, None] * np.eye(3)
     assert np.linalg.eigvalsh(sig).max() > 1.0  # MPa
@@ -363,7 +370,7 @@ def test_artificial_stress_keeps_the_energy_balance():
         st, mass = r.state, m.particles.mass
         ke = 0.5 * (mass * (st.v**2).sum(axis=1)).sum()
         ie = (mass * st.e).sum()
-        assert (ke + ie) / e0 == pytest.approx(1.0, abs=bound), aseps
+        assert (ke + ie) / e0 == pytest.approx(1.0, abs=bound), aseps  # energy conservation against the hand e0
         if aseps == 0.0:
             assert ie > 0.1 * ke  # the FORM 0 block is strongly deformed
 
@@ -375,5 +382,5 @@ def test_renormalised_form_spins_rigidly():
     st = r.state
     M = 7.85e-9 * 8.0 * 8.0 * 4.0
     e0 = 0.5 * M * (3000.0**2 + 1000.0**2) + 0.5 * (5.0e3) ** 2 * M * (63.0 + 63.0) / 12.0
-    assert abs(st.internal_energy) < 1e-4 * st.kinetic_energy
-    assert st.kinetic_energy / e0 == pytest.approx(1.0, abs=1e-3)
+    assert abs(st.internal_energy) < 1e-4 * st.kinetic_energy  # a rigid spin strains nothing
+    assert st.kinetic_energy / e0 == pytest.approx(1.0, abs=1e-3)  # ½ M |V|² + ½ I ω² of the deck, by hand

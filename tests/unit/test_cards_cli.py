@@ -57,7 +57,7 @@ def _tables(out: str):
 
 
 def _columns(rows, ncol):
-    assert all(len(r) == ncol for r in rows), rows
+    assert all(len(r) == ncol for r in rows), rows  # the table's six (five) columns on every printed line
     return [_squash("".join(r[k] for r in rows)) for k in range(ncol)]
 
 
@@ -72,7 +72,7 @@ def _default_shown(text: str, f):
 
 def _invoke(*args):
     res = CliRunner().invoke(cli, ["cards", *args])
-    assert res.exit_code == 0, res.output
+    assert res.exit_code == 0, res.output  # conventions: a command that succeeds exits 0
     return res.output
 
 
@@ -84,10 +84,10 @@ def test_cards_keyword_lists_every_field_of_every_card(name):
     # first line: the keyword with its aliases (schema: Keyword.aliases)
     assert lines[0].split()[0] == "*" + kw.name
     for a in kw.aliases:
-        assert a in lines[0]
+        assert a in lines[0]  # schema: Keyword.aliases
     # the keyword's description (schema: Keyword.doc) precedes the first table
     head = "\n".join(ln for ln in lines[1:] if not ln.startswith(("┏", "┃", "┡", "│", "└")))
-    assert _squash(kw.doc) in _squash(head)
+    assert _squash(kw.doc) in _squash(head)  # schema: Keyword.doc
     expected = _cards_in_reading_order(kw)
     tables = _tables(out)
     # one table per card of the schema, titled by the card's label and its condition
@@ -95,6 +95,7 @@ def test_cards_keyword_lists_every_field_of_every_card(name):
     for (title, rows), (_, card) in zip(tables, expected):
         # a row starts where the field cell is non-empty (field names are short and never folded)
         starts = [k for k, r in enumerate(rows) if r[0]]
+        # schema: the card's fields, in order
         assert [rows[k][0] for k in starts] == [f.name for f in card.fields], title
         field_c, col_c, type_c, default_c, allowed_c, doc_c = _columns(rows, 6)
         # columns: consecutive fixed-format ranges from column 1 (a lone text field reads to the end)
@@ -102,7 +103,7 @@ def test_cards_keyword_lists_every_field_of_every_card(name):
         for f in card.fields:
             cols.append(f"{c0}-" if card.text and len(card.fields) == 1 else f"{c0}-{c0 + f.width - 1}")
             c0 += f.width
-        assert col_c == "".join(cols), title
+        assert col_c == "".join(cols), title  # columns from the widths, computed above
         # type: LS-DYNA letter and width of the schema field
         assert type_c == "".join(f.kind + str(f.width) for f in card.fields), title
         # meaning: the field's doc string, every character
@@ -113,7 +114,7 @@ def test_cards_keyword_lists_every_field_of_every_card(name):
             d = cell(3)
             # default: the schema's value, read back exactly (or 'required' / '-' when it has none)
             if f.default is None:
-                assert d == ("required" if f.required else "-"), (title, f.name, d)
+                assert d == ("required" if f.required else "-"), (title, f.name, d)  # schema: no default
             else:
                 got = _default_shown(d, f)
                 assert got == f.default or (isinstance(got, float) and math.isnan(got) and math.isnan(f.default)), \
@@ -124,21 +125,24 @@ def test_cards_keyword_lists_every_field_of_every_card(name):
                 vals, _, names = allowed.partition(";names:")
                 parse = (lambda s: float(s)) if any(isinstance(c, float) for c in f.choices) else \
                     (lambda s: int(s)) if all(isinstance(c, int) for c in f.choices) else str
+                # schema: Field.choices
                 assert [parse(v) for v in vals.split(",")] == list(f.choices), (title, f.name, allowed)
+                # schema: Field.names
                 assert (names.split(",") if names else []) == [n for n, _ in f.names], (title, f.name)
             elif f.gt is not None:
+                # schema: Field.gt
                 assert allowed.startswith(">") and not allowed.startswith(">=") and float(allowed[1:]) == f.gt
             elif f.ge is not None:
-                assert allowed.startswith(">=") and float(allowed[2:]) == f.ge
+                assert allowed.startswith(">=") and float(allowed[2:]) == f.ge  # schema: Field.ge
             else:
-                assert allowed == "", (title, f.name, allowed)
+                assert allowed == "", (title, f.name, allowed)  # schema: no restriction
 
 
 def test_cards_aliases_and_option_suffixes_show_the_same_keyword():
     # the schema's aliases and option suffixes resolve to the base keyword (Registry.resolve)
     assert _invoke("SET_NODE") == _invoke("SET_NODE_LIST")
-    assert _invoke("*RIGIDWALL_PLANAR_FINITE_ID") == _invoke("RIGIDWALL_PLANAR")
-    assert _invoke("mat_elastic_title") == _invoke("MAT_ELASTIC")
+    assert _invoke("*RIGIDWALL_PLANAR_FINITE_ID") == _invoke("RIGIDWALL_PLANAR")  # schema: option suffixes
+    assert _invoke("mat_elastic_title") == _invoke("MAT_ELASTIC")  # case-insensitive names (conventions)
 
 
 def test_cards_lists_every_keyword():
@@ -148,7 +152,7 @@ def test_cards_lists_every_keyword():
     name_c, group_c, opt_c, eff_c, doc_c = _columns(rows, 5)
     # every keyword of the registry, once, in that order
     assert name_c == "".join("*" + k.name for k in kws)
-    assert len(re.findall(r"\*", name_c)) == len(REGISTRY.keywords)
+    assert len(re.findall(r"\*", name_c)) == len(REGISTRY.keywords)  # one row per registered keyword
     assert group_c == "".join(k.group for k in kws)  # schema: Keyword.group
     assert opt_c == "".join("_" + o.name for k in kws for o in k.options)  # schema: Keyword.options
     assert eff_c == "".join(k.effect for k in kws)  # schema: Keyword.effect
@@ -158,12 +162,12 @@ def test_cards_lists_every_keyword():
 def test_cards_control_sph_shows_three_cards_with_defaults_and_docs():
     out = _invoke("CONTROL_SPH")
     for label in ("card 1", "card 2 (optional)", "card 3 (optional)"):
-        assert label in out
+        assert label in out  # schema: CONTROL_SPH has three cards, two optional
     # LS-DYNA Keyword Manual defaults of *CONTROL_SPH
     for field, default in (("NCBS", "1"), ("NMNEIGH", "150"), ("ISYMP", "100"), ("QL", "0.01"), ("MAXV", "1e+15")):
         line = next(ln for ln in out.splitlines() if f" {field} " in ln)
-        assert default in line, (field, line)
-    assert "cycles between particle sorts" in out and "contact thickness" in out
+        assert default in line, (field, line)  # the manual's default, shown in that field's row
+    assert "cycles between particle sorts" in out and "contact thickness" in out  # schema: the fields' docs
 
 
 def test_cards_unknown_keyword_is_a_deck_error():
@@ -174,15 +178,17 @@ def test_cards_unknown_keyword_is_a_deck_error():
 
 def test_docs_page_is_generated_from_the_schema():
     text = (ROOT / "docs" / "cards.md").read_text()
+    # the committed page is the one generated from the schema
     assert text == cards.markdown(), "docs/cards.md is stale: run 'sphrun cards --markdown > docs/cards.md'"
     # and the page documents every keyword and every field of the schema (not only what markdown() emits)
     sections = re.split(r"^### \*", text, flags=re.M)[1:]
     by_name = {s.split()[0]: s for s in sections}
-    assert sorted(by_name) == KEYWORDS
+    assert sorted(by_name) == KEYWORDS  # one section per registered keyword
     for kw in REGISTRY:
         body = by_name[kw.name]
         for _, card in _cards_in_reading_order(kw):
             for f in card.fields:
+                # a row per schema field
                 assert re.search(rf"^\| {re.escape(f.name)} \| ", body, flags=re.M), (kw.name, f.name)
 
 

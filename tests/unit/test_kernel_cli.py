@@ -133,7 +133,7 @@ def _runner():
 @pytest.fixture(scope="module")
 def doc():
     res = _runner().invoke(kernels, ["--json"])
-    assert res.exit_code == 0, res.output
+    assert res.exit_code == 0, res.output  # conventions: a command that succeeds exits 0
     d = json.loads(res.stdout)  # stdout holds the JSON document alone (conventions: --json)
     return {k["name"]: k for k in d}
 
@@ -157,38 +157,40 @@ def test_json_normalisation_and_second_moment_against_exact_integrals(doc):
         # I_d = S_d alpha_d int theta q^(d-1) dq computed exactly here; 1e-11: round-off of the expanded
         # Wendland C6 polynomial (degree 11) in the monomial basis
         mine = [abs(SPHERE[d] * k["alpha"][d - 1] * ref_moment(name, d, d - 1) - 1.0) for d in (1, 2, 3)]
-        assert max(mine) < 1e-11, (name, mine)
+        assert max(mine) < 1e-11, (name, mine)  # normalised: the exact integral of the published kernel is 1
         reported = [float(v) for v in re.findall(r"[-+]?\d\.\d+e[-+]\d+", p["detail"])]
         assert len(reported) == 3 and p["value"] == pytest.approx(max(reported), rel=0.06)  # detail: 2 digits
         # the reported |I_d - 1| are those deviations: both zero to round-off, far below the 1e-6 criterion
         assert all(abs(r - m) < 1e-11 for r, m in zip(reported, mine)), (name, reported, mine)
-        assert p["ok"] is True and p["value"] < KC.NORMALISATION_TOL
+        assert p["ok"] is True and p["value"] < KC.NORMALISATION_TOL  # far below the reported 1e-6 criterion
         # sigma/h = sqrt(S_d alpha_d int theta q^(d+1) dq / d), exact integrals (Gaussian: 1/sqrt(2))
         sig = [math.sqrt(SPHERE[d] * k["alpha"][d - 1] * ref_moment(name, d, d + 1) / d) for d in (1, 2, 3)]
-        assert k["sigma_over_h"] == pytest.approx(sig, rel=1e-10), name
+        assert k["sigma_over_h"] == pytest.approx(sig, rel=1e-10), name  # exact second moments, computed here
+    # the Gaussian exp(-q²): σ² = h²/2 per coordinate
     assert doc["gaussian_paper"]["sigma_over_h"] == pytest.approx([1 / math.sqrt(2)] * 3, rel=1e-14)
 
 
 def test_json_property_values_against_hand_values(doc):
     for name, k in doc.items():
         pr = k["properties"]
+        # every kernel is positive, decreasing, even, O(h²)
         assert all(pr[n]["ok"] is True for n in ("positivity", "monotonic", "evenness", "delta")), name
         # delta property: E(h) = O(h^2) for an even, positive, normalised kernel; 0.05 for the O(h^4)
         # terms in a fit over h = 0.4 ... 0.025 (measured 1.987-1.998)
         orders = [s["order"] for s in pr["delta"]["studies"]]
-        assert orders == pytest.approx([2.0, 2.0, 2.0], abs=0.05), name
+        assert orders == pytest.approx([2.0, 2.0, 2.0], abs=0.05), name  # E = O(h²), see the comment above
         if math.isfinite(ref_support(name)):  # compact: W and W' exactly 0 at and beyond R
             assert pr["compact_support"]["value"] == 0.0 and pr["compact_support"]["ok"] is True, name
     # the untruncated Gaussian beyond its nominal 3h: the largest of e^-q^2, |d/dq e^-q^2| there is
     # |theta'(3)| = 6 e^-9 (2q e^-q^2 decreases for q > 1/sqrt 2)
     cs = doc["gaussian_paper"]["properties"]["compact_support"]
-    assert cs["ok"] is False and cs["value"] == pytest.approx(6 * E9, rel=1e-12)
+    assert cs["ok"] is False and cs["value"] == pytest.approx(6 * E9, rel=1e-12)  # |θ'(3)| = 6 e^-9
     # the Gaussian cut at 3h jumps there by theta = e^-9, theta' = 6 e^-9, theta'' = 34 e^-9
     sm = doc["gaussian"]["properties"]["smoothness"]
     assert sm["ok"] is False and sm["value"] == pytest.approx(34 * E9, rel=1e-4)  # one-sided limits, 1e-6 steps
     # the Johnson quadratic: theta'(0) = -3/4, a cusp at the origin (sph-theory.md §2.1 notes)
     sm = doc["quadratic"]["properties"]["smoothness"]
-    assert sm["ok"] is False and sm["value"] == pytest.approx(0.75, rel=1e-12)
+    assert sm["ok"] is False and sm["value"] == pytest.approx(0.75, rel=1e-12)  # |θ'(0)| = 3/4
     for name in ("cubic_spline", "quintic", "quartic", "wendland_c2", "wendland_c4", "wendland_c6"):
         assert doc[name]["properties"]["smoothness"]["ok"] is True  # C2 splines / Wendland C2-C6
 
@@ -202,7 +204,7 @@ def test_json_lattice_neighbours_and_sums_by_brute_force(doc):
     cslh = Fraction(6, 5)  # the JSON reports CSLH 1.2
     for name, k in doc.items():
         nb = k["neighbours"]
-        assert nb["cslh"] == 1.2
+        assert nb["cslh"] == 1.2  # the CLI's documented CSLH
         R = ref_support(name)
         for d in (1, 2, 3):
             if math.isinf(R):
@@ -212,7 +214,7 @@ def test_json_lattice_neighbours_and_sums_by_brute_force(doc):
             R2 = (Fraction(R) * cslh) ** 2  # exact: a point at r = R counts separately (zero weight)
             assert nb[f"{d}d"] == sum(1 for x in r2 if 0 < x < R2), (name, d)  # brute-force count
             if d == 3:
-                assert nb["on_support_3d"] == sum(1 for x in r2 if x == R2), name
+                assert nb["on_support_3d"] == sum(1 for x in r2 if x == R2), name  # lattice points exactly at r = R
         # Shepard sum sum_j V_j W_ij (self included) and M_xx = sum_j V_j dW/dx_i (x_j - x_i), dx = 1
         x = _lattice(3, 8).astype(float)
         r = np.sqrt((x**2).sum(axis=1))
@@ -221,27 +223,27 @@ def test_json_lattice_neighbours_and_sums_by_brute_force(doc):
         shep = (a3 / h**3 * ref_theta(name, r / h, 3)).sum()
         dw = a3 / h**4 * ref_theta(name, r / h, 3, 1)
         mxx = (-dw[r > 0] * x[r > 0, 0] ** 2 / r[r > 0]).sum()
-        assert nb["shepard_3d"] == pytest.approx(shep, rel=1e-11), name
-        assert nb["mxx_3d"] == pytest.approx(mxx, rel=1e-11), name
+        assert nb["shepard_3d"] == pytest.approx(shep, rel=1e-11), name  # brute-force lattice sum above
+        assert nb["mxx_3d"] == pytest.approx(mxx, rel=1e-11), name  # brute-force lattice sum above
     # the published table (sph-theory.md §2.3), to its last digit
     assert doc["cubic_spline"]["neighbours"]["3d"] == 56 and doc["quintic"]["neighbours"]["3d"] == 178
-    assert doc["cubic_spline"]["neighbours"]["shepard_3d"] == pytest.approx(1.00081, abs=5e-6)
-    assert doc["cubic_spline"]["neighbours"]["mxx_3d"] == pytest.approx(0.98169, abs=5e-6)
-    assert doc["quintic"]["neighbours"]["shepard_3d"] == pytest.approx(1.00001, abs=5e-6)
-    assert doc["quintic"]["neighbours"]["mxx_3d"] == pytest.approx(0.99907, abs=5e-6)
+    assert doc["cubic_spline"]["neighbours"]["shepard_3d"] == pytest.approx(1.00081, abs=5e-6)  # sph-theory.md §2.3
+    assert doc["cubic_spline"]["neighbours"]["mxx_3d"] == pytest.approx(0.98169, abs=5e-6)  # sph-theory.md §2.3
+    assert doc["quintic"]["neighbours"]["shepard_3d"] == pytest.approx(1.00001, abs=5e-6)  # sph-theory.md §2.3
+    assert doc["quintic"]["neighbours"]["mxx_3d"] == pytest.approx(0.99907, abs=5e-6)  # sph-theory.md §2.3
 
 
 def test_table_output(doc):
     res = _runner().invoke(kernels, [], env={"COLUMNS": "200"})
-    assert res.exit_code == 0, res.output
+    assert res.exit_code == 0, res.output  # conventions: a command that succeeds exits 0
     out = res.stdout
     for name, k in doc.items():
         # each kernel's row: name, code, R/h and alpha_1D..3D to 6 digits (sph-theory.md §2.1)
         row = next(ln for ln in out.splitlines() if ln.split() and ln.split()[0] == name)
         cells = row.split()
-        assert int(cells[cells.index("*") + 1 if "*" in cells else 1]) == NAMES[name]
+        assert int(cells[cells.index("*") + 1 if "*" in cells else 1]) == NAMES[name]  # the SPHKERN code
         shown = [float(c) for c in cells[-6:-3]]
-        assert shown == pytest.approx(ref_alpha(name), rel=5e-6), (name, row)
+        assert shown == pytest.approx(ref_alpha(name), rel=5e-6), (name, row)  # §2.1 constants, 6 digits
     # the failed checks are spelled out: the quadratic's cusp theta'(0) = -3/4 (sph-theory.md §2.1)
     assert "FAIL" in out and "theta'(0) = -0.75" in out
 
@@ -315,20 +317,21 @@ def test_plot_directory(tmp_path, monkeypatch):
                         lambda: full(kids=(K.CUBIC, K.WENDLAND_C2), hs=(1.2, 2.0), block={1: 15, 2: 13, 3: 11}))
     out = tmp_path / "out"
     res = _runner().invoke(kernels, ["--plot", str(out)])
-    assert res.exit_code == 0, res.output
+    assert res.exit_code == 0, res.output  # conventions: a command that succeeds exits 0
     pngs = sorted(p.name for p in out.glob("*.png"))
     # one plot per kernel, the overlay and the accuracy study in 1D, 2D, 3D (cli_kernels docstring)
     assert pngs == sorted([f"kernel_{c:03d}_{n}.png" for n, c in NAMES.items()]
                           + ["kernels_overlay.png", "accuracy_1d.png", "accuracy_2d.png", "accuracy_3d.png"])
     for kid, info in K.KERNELS.items():
         fig = KP.kernel_figure(kid)
+        # titled and labelled
         assert info.name in fig.axes[0].get_title() and fig.axes[0].get_xlabel() and fig.axes[0].get_ylabel()
         _check_lines_are_the_published_kernel(fig, info.name)
         img = mpimg.imread(out / f"kernel_{kid:03d}_{info.name}.png")
         # and the PNG shows those curves where the axes put them (a 5 % error in the values drops at
         # least one curve of every kernel below 0.65; measured >= 0.94 for every curve of every kernel)
         frac = _curves_drawn_where_expected(fig, img, info.name)
-        assert min(frac) >= 0.9, (info.name, frac)
+        assert min(frac) >= 0.9, (info.name, frac)  # the published curves, found in the PNG
         plt.close(fig)
     img = mpimg.imread(out / "kernels_overlay.png")
     for kid in K.KERNELS:  # every kernel drawn in its own colour (kernel_plots: same colour in every plot)
@@ -357,7 +360,7 @@ def test_overlay_figure_has_the_three_quantities_of_every_kernel():
             ref = ref_alpha(info.name)[2] * ref_theta(info.name, q, 3, j)  # the published kernel, 3D scaling
             knots = [a for a, _, _ in POLY[info.name][0][3]] if info.name in POLY else []
             ok = np.min(np.abs(q[:, None] - np.array(knots + [ref_support(info.name)])[None, :]), axis=1) > 1e-9
-            assert np.abs(y[ok] - ref[ok]).max() <= 1e-11 * np.abs(ref).max(), (info.name, j)
+            assert np.abs(y[ok] - ref[ok]).max() <= 1e-11 * np.abs(ref).max(), (info.name, j)  # as above
     plt.close(fig)
 
 
