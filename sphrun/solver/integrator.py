@@ -5,8 +5,8 @@ physics is in the bodies (:mod:`sphrun.solver.body`: :class:`sphrun.sph.body.SPH
 :class:`sphrun.fem.solid.FEMBody`) and the constraints (:mod:`sphrun.contact.constraints`). State at
 cycle n: x^n, v^(n−½), σ^n, a^n of every body. One cycle:
 
-1. Δt^(n+½) = the smallest stable step of the bodies (each TSSFAC · its own CFL estimate), clipped to
-   reach ENDTIM exactly (unless the remainder is below 1 % of a step);
+1. Δt^(n+½) = the smallest stable step of the bodies (each TSSFAC · its own CFL estimate), cut to
+   reach ENDTIM exactly (a last step shorter than the stable one is always stable);
 2. kick  v^(n+½) = v^(n−½) + Δt^n a^n, Δt^n = ½(Δt^(n−½) + Δt^(n+½)) (start-up v^(½) = v^0 + ½Δt a^0);
 3. constraints on v^(n+½): SPC, rigid walls (kinematic; a moving wall solves its velocity with all
    the points it tracks), MAXV;
@@ -170,7 +170,7 @@ class Integrator:
         if ctl.endcyc and st.cycle >= ctl.endcyc:
             return "endcyc", f"reached ENDCYC {ctl.endcyc}"
         dt_half, st.dt_controlled_by = self.stable_dt(st.t)
-        dt_half = min(dt_half, ctl.endtim - st.t) if ctl.endtim - st.t > 0.01 * dt_half else dt_half
+        dt_half = min(dt_half, ctl.endtim - st.t)
         if ctl.dtmin > 0 and dt_half < ctl.dtmin * self.dt0:
             if ctl.erode != 1:
                 return "dtmin", (f"time step {dt_half:.3e} below DTMIN x initial step {ctl.dtmin * self.dt0:.3e} "

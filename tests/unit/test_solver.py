@@ -389,3 +389,17 @@ def test_non_finite_positions_stop_the_run_before_the_neighbour_search(tmp_path)
     res = run.run(observer=poison)
     assert res.stop_reason == "nonfinite" and res.cycles == 10  # the poisoned state stops the next cycle
     assert f"particles [{int(model.particles.ids[7])}]" in res.message and "cycle 11" in res.message  # named
+
+
+@pytest.mark.parametrize("frac", [0.5, 0.02, 0.005])
+def test_the_last_step_is_cut_to_end_exactly_at_endtim(frac):
+    """ENDTIM = (20 + frac) steps of the free block: 21 cycles ending at ENDTIM exactly, however small the
+    remainder (a remainder below 1 % of a step used to be taken as a whole step, ending ~1 step late)."""
+    endtim = (20 + frac) * DT_B  # DT_B: TSSFAC h0/(c + |v|) by hand, constant in a rigid translation
+    old = f"CONTROL_TERMINATION: {{ENDTIM: {ENDTIM_B!r}}}"
+    assert old in FREE
+    text = FREE.replace(old, f"CONTROL_TERMINATION: {{ENDTIM: {endtim!r}}}\nCONTROL_TIMESTEP: {{TSSFAC: {TSSFAC_SET!r}}}")
+    res = Integrator(build_model(read_yaml_string(text))).run()
+    assert res.stop_reason == "endtim" and res.cycles == 21
+    assert res.state.t == pytest.approx(endtim, rel=1e-12)  # not one step past it
+    assert res.state.dt == pytest.approx(frac * DT_B, rel=1e-9)  # the last step is the remainder
