@@ -2,8 +2,10 @@
 
 LS-DYNA names FORM 0-6 but does not publish their algorithms (sph-theory §5); every definition
 below is sphrun's literature-based reading and is stated in ``sphrun check``, the run log and
-docs/formulations.md. All forms share the same three jitted pair loops of :mod:`sphrun.sph.rates`;
-a FORM is nothing but three switches, resolved once from the FORM number:
+docs/formulations.md. A FORM is defined by three switches, resolved once from the FORM number, which
+:func:`sphrun.sph.formulation.formulation` turns into the pair terms it names (kernel gradient plain
+or symmetric, corrected or not; solid or fluid weights; the stress-divergence term); the composed
+traversals of :mod:`sphrun.sph.formulation` never see the switches:
 
 ``symmetric_h``  one kernel per pair, ∇W̄_ij = ∇W(x_ij, h_ij), h_ij = (h_i + h_j)/2 (Hernquist &
                  Katz 1989; sph-theory §3.1). Off: the gather/scatter split of FORM 0 (particle i's
@@ -24,8 +26,7 @@ a FORM is nothing but three switches, resolved once from the FORM number:
                  :data:`COND_MAX`, :data:`MIN_NEIGHBOURS`.
 
 FORM 4 ("tensor formulation") is refused with an explanation (:data:`REFUSED`); FORM 7/8 (total
-Lagrangian) belong to a later issue. Everything here is plain Python: the solver reads the
-booleans and passes them to the jitted loops.
+Lagrangian) belong to a later issue. Everything here is plain Python.
 """
 
 from __future__ import annotations

@@ -33,7 +33,7 @@ from dataclasses import dataclass, replace
 from pathlib import Path
 
 from .. import kernels
-from . import compose, forms, terms
+from . import compose, forms, table, terms
 from .compose import Call, If, Output, Own, Pair, Recipe, Skip
 from .terms import TERMS
 
@@ -185,8 +185,17 @@ def _all_recipes() -> dict:
 
 
 _MOD = "sphrun.sph._traversals"
-_SOURCE, TRAVERSALS = compose.module_source(_all_recipes(), (Path(terms.__file__), Path(kernels.__file__)))
-_gen = compose.load_module(_SOURCE, Path(__file__).parent, _MOD)
+_INPUTS = tuple(Path(m.__file__) for m in (terms, kernels, compose, forms, table)) + (Path(__file__),)
+KEY = compose.inputs_key(_INPUTS)
+
+
+def source() -> str:
+    """The generated module's text (a function of the files in ``_INPUTS``)."""
+    return compose.module_source(_all_recipes(), KEY)[0]
+
+
+_gen = compose.load_generated(Path(__file__).parent, _MOD, KEY, source)
+TRAVERSALS = {name: compose.Traversal(name, *meta) for name, meta in _gen.TRAVERSALS.items()}
 
 
 def traversal(name: str):

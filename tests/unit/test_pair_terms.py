@@ -140,10 +140,9 @@ def test_the_solver_entry_point_equals_the_old_functions(form, cubic):
 
 def test_the_generated_module_is_current_and_cached_on_disk():
     gen = Path(formulation._gen.__file__)
-    assert gen.read_text() == formulation._SOURCE
-    src2, _ = compose.module_source(formulation._all_recipes(),
-                                    (Path(terms.__file__), Path(K.__file__)))
-    assert src2 == formulation._SOURCE  # deterministic
+    src = formulation.source()
+    assert gen.read_text() == src == formulation.source()  # current and deterministic
+    assert formulation.KEY in src.splitlines()[2]
     fn, meta = formulation.traversal("neighbour_counts__all")
     d = _case()
     out = np.zeros(d["n"], dtype=np.int64)
