@@ -26,7 +26,8 @@ traversals of :mod:`sphrun.sph.formulation` never see the switches:
                  :data:`COND_MAX`, :data:`MIN_NEIGHBOURS`.
 
 FORM 4 ("tensor formulation") is refused with an explanation (:data:`REFUSED`); FORM 7/8 (total
-Lagrangian) belong to a later issue. Everything here is plain Python.
+Lagrangian) belong to a later issue. Everything here is plain Python: the solver reads the
+booleans and passes them to the jitted loops.
 """
 
 from __future__ import annotations

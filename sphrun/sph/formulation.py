@@ -29,7 +29,8 @@ spline (the SIMD traversals), ``artificial_stress``: P has the R columns (:data:
 
 from __future__ import annotations
 
-from dataclasses import dataclass, replace
+import inspect
+from dataclasses import dataclass
 from pathlib import Path
 
 from .. import kernels
@@ -185,7 +186,8 @@ def _all_recipes() -> dict:
 
 
 _MOD = "sphrun.sph._traversals"
-_INPUTS = tuple(Path(m.__file__) for m in (terms, kernels, compose, forms, table)) + (Path(__file__),)
+_INPUTS = (tuple(Path(m.__file__) for m in (terms, compose, forms, table)) + (Path(__file__),)
+           + (Path(inspect.getfile(kernels.theta.py_func)),))  # the kernels' own file (a module or a package's)
 KEY = compose.inputs_key(_INPUTS)
 
 
