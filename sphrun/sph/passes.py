@@ -14,7 +14,10 @@ the current positions) and runs the passes of one formulation on the body's arra
 * :meth:`velocity_gradient` -- L_i, with B_i = M_i^-1 computed once per cycle for the renormalised forms;
 * :meth:`xsph` -- the XSPH drift correction; :meth:`neighbour_counts` -- for the outputs.
 
-The equations are those of :mod:`sphrun.sph.pairs` (and its reference twin :mod:`sphrun.sph.rates`).
+The passes are the formulation's pair terms (:mod:`sphrun.sph.terms`) composed into one cached
+traversal per pass (:mod:`sphrun.sph.formulation`, :mod:`sphrun.sph.compose`); the packed table and
+the artificial stress R come from :mod:`sphrun.sph.pairs`; the equations are those of the reference
+twin :mod:`sphrun.sph.rates`.
 """
 
 from __future__ import annotations
@@ -23,7 +26,7 @@ import numpy as np
 
 from .. import kernels
 from ..contact.symmetry import refresh_ghosts
-from . import forms, pairs
+from . import formulation, forms, pairs
 from .neighbours import NeighbourCache, half_lists
 
 _NO_B = np.zeros((1, 3, 3))  # placeholder B of the forms without renormalisation (never read)
@@ -38,6 +41,8 @@ class PairPasses:
         self.body = body
         self.form = form
         self.all_cubic = bool(n) and bool(np.all(body.kid == kernels.CUBIC))  # vectorised passes
+        # the formulation's pair terms composed into one cached traversal per pass (sph.formulation)
+        self.traversals = formulation.passes(form, cubic=self.all_cubic, artificial_stress=c.as_eps > 0)
         self.kappa = np.array([kernels.support(int(k)) for k in body.kid]) if n else np.zeros(0)
         h0 = body.h0
         h_ref = float(h0[h0 > 0].min()) if n and (h0 > 0).any() else 1.0
@@ -152,14 +157,8 @@ class PairPasses:
         P = self.table(inter, F.fluid, True)
         # B of the rate pass at these positions is reused (h and rho moved by one step's O(dt) change)
         B = self.renorm_matrices(inter, P, reuse=True) if F.renormalise else _NO_B
-        hl = self.lists
         a_alpha, a_beta = self.av
-        if self.all_cubic and not self.as_eps > 0:  # the vectorised pass (same equations)
-            pairs.forces_cubic(n, P, hl.order, hl.sstart, hl.off, hl.nb, a_alpha, a_beta, F.symmetric_h, F.fluid,
-                               F.renormalise, B, max(hl.maxrow, 1), acc, heat)
-        else:
-            pairs.forces(n, P, hl.order, hl.sstart, hl.off, hl.nb, a_alpha, a_beta, F.symmetric_h, F.fluid,
-                         F.renormalise, B, self.as_n, acc, heat)
+        self.traversals.forces(n, P, self.lists, a_alpha, a_beta, B, self.as_n, acc, heat)
 
     def renorm_matrices(self, inter, P, reuse: bool) -> np.ndarray:
         """B_i = M_i^-1 (guarded, sph.pairs.moment_matrices / inverse_moments) of real particles, reflected
@@ -169,9 +168,7 @@ class PairPasses:
         n = self.body.n
         B = np.empty((len(P), 3, 3))
         status = np.zeros(n, dtype=np.int64)
-        hl = self.lists
-        pairs.moment_matrices(n, P, hl.order, hl.sstart, hl.off, hl.nb, self.form.symmetric_h, self.form.fluid,
-                              self._M, self._nc)
+        self.traversals.moment_matrices(n, P, self.lists, self._M, self._nc)
         pairs.inverse_moments(n, self._M, self._nc, forms.MIN_NEIGHBOURS, forms.COND_MAX, B, status)
         if len(P) > n:
             src, Mg = self.ghost_src, self.ghost_M
@@ -189,20 +186,12 @@ class PairPasses:
         n = self.body.n
         P = self.table(inter, F.fluid, False)
         B = self.renorm_matrices(inter, P, reuse=False) if F.renormalise else _NO_B
-        hl = self.lists
-        if self.all_cubic:
-            pairs.velocity_gradient_cubic(n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid,
-                                          F.renormalise, B, max(hl.maxrow, 1), L)
-        else:
-            pairs.velocity_gradient(n, P, hl.order, hl.sstart, hl.off, hl.nb, F.symmetric_h, F.fluid,
-                                    F.renormalise, B, L)
+        self.traversals.velocity_gradient(n, P, self.lists, B, L)
 
     def xsph(self, inter: np.ndarray, eps: float, dv: np.ndarray) -> None:
         P = self.table(inter, False, False)
-        hl = self.lists
-        pairs.xsph(self.body.n, P, hl.order, hl.sstart, hl.off, hl.nb, eps, dv)
+        self.traversals.xsph(self.body.n, P, self.lists, eps, dv)
 
     def neighbour_counts(self, inter: np.ndarray, out: np.ndarray) -> None:
         P = self.table(inter, False, False)
-        hl = self.lists
-        pairs.neighbour_counts(self.body.n, P, hl.order, hl.sstart, hl.off, hl.nb, out)
+        self.traversals.neighbour_counts(self.body.n, P, self.lists, out)
