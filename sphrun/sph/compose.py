@@ -22,8 +22,8 @@ parameter of the traversal), :class:`Skip`, :class:`If`, and the accumulations :
 
 Why source text: Numba caches a function on disk only when the cache index key is stable, and the key
 of a closure includes its pickled cell values; a closure over jitted term functions pickles a fresh
-dispatcher uuid in every process and misses the cache every time (measured, docs in the report of
-issue #13). Generated into a real module (:func:`write_module`), a traversal is an ordinary
+dispatcher uuid in every process and misses the cache every time (measured; docs/architecture.md,
+"Pair terms composed per formulation"). Generated into a real module (:func:`write_module`), a traversal is an ordinary
 ``@njit(cache=True)`` function calling term functions that are globals of that module, and Numba
 inlines them (``inline="always"``: the caller's fastmath flags apply). A term registered by a test
 compiles uncached through :func:`compile_uncached`.
