@@ -11,7 +11,10 @@ particle_steps_per_s, pair_interactions_per_s`` (neighbour pairs inside the supp
 per ordered pair, times cycles / wall time), ``bytes_per_particle`` (sum of the solver's state
 arrays / N), ``rss_mb`` (peak resident memory of the process), ``compile_s`` (a fresh process with
 an empty Numba cache: import to the end of the first cycle) and ``startup_s`` (a fresh process
-with a warm cache: import to the end of the first cycle). Also ``threads`` and ``wall_s``.
+with a warm cache: import to the end of the first cycle). Also ``threads`` and ``wall_s``, and the
+machine (:func:`machine`): ``cpu`` (model name), ``simd`` (the vector extensions the CPU reports,
+e.g. "avx2 fma"), ``threading_layer`` (Numba's) and ``commit`` (git HEAD of the source tree, with
+"+dirty" for local changes; null outside a git checkout), so every number names where it came from.
 """
 
 from __future__ import annotations
@@ -134,6 +137,44 @@ def profile_case(sets: list[str], cycles: int) -> dict:
     return out
 
 
+_SIMD_FLAGS = ("sse4_2", "avx", "avx2", "fma", "avx512f", "avx512dq", "avx512bw", "avx512vl", "neon", "asimd", "sve")
+
+
+def machine() -> dict:
+    """cpu model, SIMD extensions, Numba's threading layer and the source commit (conventions page)."""
+    import platform
+
+    import numba
+
+    cpu, flags = platform.processor() or platform.machine(), set()
+    try:
+        with open("/proc/cpuinfo") as f:
+            for line in f:
+                key, _, val = line.partition(":")
+                key = key.strip().lower()
+                if key == "model name" and cpu in ("", platform.machine(), platform.processor()):
+                    cpu = val.strip()
+                elif key in ("flags", "features"):
+                    flags |= set(val.split())
+    except OSError:
+        pass
+    try:
+        layer = numba.threading_layer()
+    except ValueError:  # no parallel region has run in this process yet
+        layer = numba.config.THREADING_LAYER
+    root = DECK.parents[1]
+    try:
+        commit = subprocess.run(["git", "-C", str(root), "rev-parse", "HEAD"], capture_output=True, text=True,
+                                check=True).stdout.strip()
+        dirty = subprocess.run(["git", "-C", str(root), "status", "--porcelain", "--untracked-files=no"],
+                               capture_output=True, text=True, check=True).stdout.strip()
+        commit += "+dirty" if dirty else ""
+    except (OSError, subprocess.CalledProcessError):
+        commit = None
+    return {"cpu": cpu, "simd": " ".join(f for f in _SIMD_FLAGS if f in flags), "threading_layer": layer,
+            "commit": commit}
+
+
 def bench(quick: bool = False, cases: list[str] | None = None) -> list[dict]:
     names = cases or (["taylor_bar_4k"] if quick else list(CASES))
     cycles = {"taylor_bar_4k": 20 if quick else 400, "taylor_bar_32k": 200, "taylor_bar_256k": 100}
@@ -146,6 +187,7 @@ def bench(quick: bool = False, cases: list[str] | None = None) -> list[dict]:
         r["startup_s"] = warm
         # where the time goes (a separate run of the same cycles, with its outputs)
         r["profile_ms_per_cycle"] = profile_case(CASES[name], cycles[name])
+        r.update(machine())
         out.append(r)
     return out
 
