@@ -33,6 +33,7 @@ def control(b: Builder, has_sph: bool) -> tuple[Control, forms.FormSpec | None]:
     kw = {"endtim": term["ENDTIM"], "endcyc": term["ENDCYC"], "dtmin": term["DTMIN"],
           "endeng": term["ENDENG"]}
     _timestep(b, kw)
+    _guards(b, kw)
     sph = d.first("CONTROL_SPH")
     formulation = None
     if sph is None and has_sph:
@@ -84,6 +85,30 @@ def _timestep(b: Builder, kw: dict) -> None:
     else:
         b.note("no *CONTROL_TIMESTEP: TSSFAC = 0.90")
     kw["tssfac"] = tssfac
+
+
+def _guards(b: Builder, kw: dict) -> None:
+    """SPHRUN_CONTROL_GUARDS (defaults without the card) and the TSSFAC warning (docs/stops.md)."""
+    g = b.deck.first("SPHRUN_CONTROL_GUARDS")
+    if g is not None:
+        if g["ERMAX"] > 0.0 and not g["ERMAX"] > max(g["ERMIN"], 1.0) or g["ERMIN"] >= 1.0:
+            raise g.error(f"the energy-ratio band [ERMIN, ERMAX] = [{g['ERMIN']:g}, {g['ERMAX']:g}] must contain 1",
+                          "ERMAX" if g["ERMIN"] < 1.0 else "ERMIN", expected="ERMIN < 1 < ERMAX (0 = no bound)",
+                          cls=ModelError)
+        kw.update(er_min=g["ERMIN"], er_max=g["ERMAX"], max_cycles=g["MAXCYC"])
+    lo, hi = kw.get("er_min", 0.5), kw.get("er_max", 2.0)
+    band = (f"[{lo:g}, {hi:g}]" if lo > 0 and hi > 0 else f"above {lo:g}" if lo > 0 else
+            f"below {hi:g}" if hi > 0 else "off")
+    b.note(f"run guards: the energy ratio must stay {band}, else stop 'energy'; more than "
+           f"{kw.get('max_cycles', 1e8):g} cycles to ENDTIM at the current step stops 'dtmin' (0 = off; "
+           "SPHRUN_CONTROL_GUARDS, docs/stops.md)")
+    if kw["tssfac"] > 1.0:
+        from ..log import warn
+
+        ts = b.deck.first("CONTROL_TIMESTEP")
+        where = ts.where_of("TSSFAC") if ts is not None else "--set"
+        warn(f"{where}: TSSFAC = {kw['tssfac']:g} > 1 exceeds the stability limit of the explicit step; "
+             "the run will likely blow up (it stops when the energy ratio leaves the guard band)")
 
 
 def _control_sph(b: Builder, sph: Entry, has_sph: bool, kw: dict) -> forms.FormSpec | None:

@@ -66,6 +66,10 @@ class Control:
     as_eps: float = 0.0
     as_n: float = 4.0
     xsph: float = 0.0
+    # SPHRUN_CONTROL_GUARDS (docs/stops.md)
+    er_min: float = 0.5
+    er_max: float = 2.0
+    max_cycles: float = 1.0e8
     # solids
     q1: float = 1.5
     q2: float = 0.06

@@ -16,10 +16,11 @@ cycle n: x^n, v^(n−½), σ^n, a^n of every body. One cycle:
 6. force pass at x^(n+1): a^(n+1); constraints on a^(n+1) (SPC);
 7. output velocity v^(n+1) = v^(n+½) + ½Δt^(n+½) a^(n+1); energies and momentum from it.
 
-Termination (run.json stop_reason): ``endtim``, ``endcyc``; ``dtmin`` (Δt < DTMIN·Δt0, unless
-ERODE = 1, which deactivates those particles and elements instead), ``energy`` (ENDENG: |ratio − 1|
-above ENDENG percent), ``nonfinite`` (NaN/inf in positions or velocities), ``interrupted`` (Ctrl-C),
-``error``. The integrator never writes files or prints: the writers and an optional observer are
+Termination (run.json stop_reason; docs/stops.md): ``endtim``, ``endcyc``; ``dtmin`` (Δt < DTMIN·Δt0,
+unless ERODE = 1, which deactivates those particles and elements instead; or the guard MAXCYC: ENDTIM
+would need more cycles than that at the current step), ``energy`` (ENDENG: |ratio − 1| above ENDENG
+percent; or the guard band: ratio outside [ERMIN, ERMAX], default [0.5, 2]), ``nonfinite`` (NaN/inf in
+positions or velocities), ``interrupted`` (Ctrl-C), ``error``. The integrator never writes files or prints: the writers and an optional observer are
 passed in; what the setup noticed comes back in :attr:`RunResult.notes` (the Model is not changed).
 
 :meth:`Integrator.save` / :meth:`Integrator.restore` take and put back the full state between two
@@ -171,6 +172,9 @@ class Integrator:
             return "endcyc", f"reached ENDCYC {ctl.endcyc}"
         dt_half, st.dt_controlled_by = self.stable_dt(st.t)
         dt_half = min(dt_half, ctl.endtim - st.t)
+        stop = self._collapsed(dt_half)
+        if stop:
+            return stop
         if ctl.dtmin > 0 and dt_half < ctl.dtmin * self.dt0:
             if ctl.erode != 1:
                 return "dtmin", (f"time step {dt_half:.3e} below DTMIN x initial step {ctl.dtmin * self.dt0:.3e} "
@@ -216,6 +220,31 @@ class Integrator:
             tm.mark("output")
         if ctl.endeng > 0 and abs(st.energy_ratio - 1.0) * 100.0 > ctl.endeng:
             return "energy", f"energy ratio {st.energy_ratio:.4f} changed by more than ENDENG {ctl.endeng:g} %"
+        return self._out_of_band()
+
+    # -- guards (SPHRUN_CONTROL_GUARDS, docs/stops.md) -----------------------------------------------
+    def _out_of_band(self):
+        """Stop 'energy' when the energy ratio leaves [ERMIN, ERMAX] (a blown-up run, e.g. TSSFAC > 1)."""
+        ctl, st = self.model.control, self.state
+        r = st.energy_ratio
+        lo, hi = ctl.er_min, ctl.er_max
+        if (lo > 0 and r < lo) or (hi > 0 and r > hi) or not math.isfinite(r):
+            return "energy", (f"energy ratio {r:.4g} left the guard band [{lo:g}, {hi:g}] at t = {st.t:.6e}, "
+                              f"cycle {st.cycle}: the run is unstable or loses energy (check TSSFAC, the material "
+                              "and the contact; SPHRUN_CONTROL_GUARDS ERMIN/ERMAX set the band, 0 = no bound)")
+        return None
+
+    def _collapsed(self, dt: float):
+        """Stop 'dtmin' when reaching ENDTIM would take more than MAXCYC cycles at this step."""
+        ctl, st = self.model.control, self.state
+        limit = ctl.max_cycles
+        if not limit > 0 or (ctl.endcyc and ctl.endcyc <= limit):
+            return None
+        need = (ctl.endtim - st.t) / dt if dt > 0 else math.inf
+        if st.cycle + need > limit:
+            return "dtmin", (f"time step {dt:.3e} ({st.dt_controlled_by}) collapsed at t = {st.t:.6e}: ENDTIM "
+                             f"{ctl.endtim:g} would need {need:.3g} more cycles, more than MAXCYC {limit:g} "
+                             "(SPHRUN_CONTROL_GUARDS MAXCYC; 0 = off)")
         return None
 
     # -- the loop -------------------------------------------------------------------------------------

@@ -468,7 +468,10 @@ def test_taylor_bar_fem_mesh_convergence(tmp_path):
 
 
 def test_inverted_element_stops_with_error():
-    model = build_model(read_yaml_string(_ONE_CUBE % dict(ihq=1, qm=0.1, pr=0.25)))
+    # the energy guard band off: this crush blows the energy ratio up before the element inverts, and
+    # the inversion check is what is tested here (the guard: tests/unit/test_guards.py)
+    deck = _ONE_CUBE % dict(ihq=1, qm=0.1, pr=0.25) + "SPHRUN_CONTROL_GUARDS: {ERMIN: 0.0, ERMAX: 0.0}\n"
+    model = build_model(read_yaml_string(deck))
     model.nodes.v[4:, 2] = -4.0e6  # the top face crushes through the bottom one within a few steps
     res = Integrator(model).run()
     assert res.stop_reason == "error" and "inverted" in res.message

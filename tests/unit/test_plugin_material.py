@@ -27,7 +27,9 @@ from sphrun.solver.integrator import Integrator
 
 KIND = 9001  # not an LS-DYNA material number
 P_MU = P_MAT_FIRST
-RO, MU, K, EDOT = 1.0e-9, 5.0e-3, 2.0e3, 1.0e3
+# MU far below the explicit viscous limit rho h^2 / (2 dt) ~ 1e-3 here (a larger MU dissipates more than
+# the kinetic energy in one step: the energy guard then stops the run, as it should)
+RO, MU, K, EDOT = 1.0e-9, 1.0e-5, 2.0e3, 1.0e3
 
 
 @njit(parallel=True)  # a test's jitted code may compile uncached

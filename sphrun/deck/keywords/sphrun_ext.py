@@ -48,3 +48,11 @@ REGISTRY.add(Keyword("SPHRUN_CONTROL_SPH", (card(
     F("XSPH", 0.0, "XSPH velocity-smoothing epsilon (0 = off)", ge=0.0),
     label="card 1"),), "sphrun's SPH options beyond *CONTROL_SPH: artificial viscosity overrides, "
     "artificial stress, XSPH.", G))
+
+REGISTRY.add(Keyword("SPHRUN_CONTROL_GUARDS", (card(
+    F("ERMIN", 0.5, "stop (energy) when the energy ratio falls below ERMIN (0 = no lower bound)", ge=0.0),
+    F("ERMAX", 2.0, "stop (energy) when the energy ratio exceeds ERMAX (0 = no upper bound)", ge=0.0),
+    F("MAXCYC", 1.0e8, "stop (dtmin) when ENDTIM would need more than MAXCYC cycles at the current step "
+      "(0 = off)", ge=0.0),
+    label="card 1"),), "sphrun's run guards: a sanity band on the energy ratio and a limit on the cycles a "
+    "collapsed time step would need (docs/stops.md). Without this card the defaults apply.", G))
