@@ -49,7 +49,7 @@ from ..materials import registry
 from ..materials.layout import P_G, P_K
 from ..contact.rigidwall import wall_point
 from ..errors import SolverError
-from ..solver.body import NullTimer
+from ..solver.body import NullTimer, restore_arrays, save_arrays
 from ..solver.state import StepLimit
 from . import hex8
 
@@ -324,17 +324,10 @@ class FEMBody:
 
     def save(self) -> dict:
         """Everything the next cycle reads (a restored run continues bitwise)."""
-        st = self.state
-        return {"state": {k: getattr(st, k).copy() for k in self._STATE},
-                "own": {k: getattr(self, k).copy() for k in self._OWN}}
+        return save_arrays(self, self._STATE, self._OWN)
 
     def restore(self, saved: dict) -> None:
-        st = self.state
-        for k, v in saved["state"].items():
-            setattr(st, k, v.copy())
-        for k, v in saved["own"].items():
-            setattr(self, k, v.copy())
-        self.vold = self.vh
+        restore_arrays(self, saved)
 
     def sums(self) -> tuple[float, float, float, np.ndarray, float]:
         """(kinetic, internal, hourglass energy, momentum, mass) of the solid parts; fills their PartSums."""

@@ -67,6 +67,23 @@ class Body(Protocol):
     def restore(self, saved: dict) -> None: ...
 
 
+def save_arrays(body, state_fields, own_fields) -> dict:
+    """Copies of a body's State arrays (``state_fields``) and its own arrays (``own_fields``)."""
+    st = body.state
+    return {"state": {k: getattr(st, k).copy() for k in state_fields},
+            "own": {k: getattr(body, k).copy() for k in own_fields}}
+
+
+def restore_arrays(body, saved: dict) -> None:
+    """Put back what :func:`save_arrays` took (as fresh copies, so a snapshot can be restored twice)."""
+    st = body.state
+    for k, v in saved["state"].items():
+        setattr(st, k, v.copy())
+    for k, v in saved["own"].items():
+        setattr(body, k, v.copy())
+    body.vold = body.vh
+
+
 class NullTimer:
     """The stage timer of a run that is not profiled (a no-op)."""
 

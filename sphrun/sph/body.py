@@ -32,7 +32,7 @@ import numpy as np
 from ..materials import registry
 from ..contact.rigidwall import rest_velocity, wall_point
 from ..model.model import SPH
-from ..solver.body import NullTimer
+from ..solver.body import NullTimer, restore_arrays, save_arrays
 from ..solver.state import StepLimit
 from . import forms, steps
 from .passes import PairPasses
@@ -299,16 +299,8 @@ class SPHBody:
     def save(self) -> dict:
         """Everything the next cycle reads: State arrays, half-step velocity, material state, heating,
         sound speeds, neighbour lists with their skin cache and ghosts (a restored run continues bitwise)."""
-        st = self.state
-        d = {"state": {k: getattr(st, k).copy() for k in self._STATE},
-             "own": {k: getattr(self, k).copy() for k in self._OWN}, "passes": self.passes.save()}
-        return d
+        return save_arrays(self, self._STATE, self._OWN) | {"passes": self.passes.save()}
 
     def restore(self, saved: dict) -> None:
-        st = self.state
-        for k, v in saved["state"].items():
-            setattr(st, k, v.copy())
-        for k, v in saved["own"].items():
-            setattr(self, k, v.copy())
-        self.vold = self.vh
+        restore_arrays(self, saved)
         self.passes.restore(saved["passes"])
