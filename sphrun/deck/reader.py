@@ -46,16 +46,40 @@ def read_include(deck: Deck, path: Path, params: Params, stack: tuple, where: Wh
     _INCLUDE_READERS[syntax](deck, path, params, stack + (rp,), where)
 
 
+#: the largest deck file sphrun reads (bytes); a deck or include beyond it is refused before reading
+MAX_DECK_BYTES = 2 * 1024 ** 3
+
+
 def read_text(path: Path, where: Where | None = None) -> str:
-    """Read a deck file as text (UTF-8, or Latin-1 as LS-DYNA decks often are)."""
+    """Read a deck file as text (UTF-8, or Latin-1 as LS-DYNA decks often are).
+
+    Only regular files are read (a FIFO, a device such as /dev/zero or a socket would hang or fill
+    the memory), and at most :data:`MAX_DECK_BYTES`."""
+    import stat
+
+    at = where or Where(str(path))
     try:
-        data = path.read_bytes()
+        info = path.stat()
     except FileNotFoundError:
-        raise DeckError(f"file not found: {path}", where or Where(str(path))) from None
-    except IsADirectoryError:
-        raise DeckError(f"is a directory, not a deck file: {path}", where or Where(str(path))) from None
+        raise DeckError(f"file not found: {path}", at) from None
     except OSError as exc:
-        raise DeckError(f"cannot read {path}: {exc.strerror}", where or Where(str(path))) from None
+        raise DeckError(f"cannot read {path}: {exc.strerror}", at) from None
+    if stat.S_ISDIR(info.st_mode):
+        raise DeckError(f"is a directory, not a deck file: {path}", at)
+    if not stat.S_ISREG(info.st_mode):
+        raise DeckError(f"{path} is not a regular file (a device, FIFO or socket): sphrun reads decks only from "
+                        "regular files", at, expected="a deck file")
+    if info.st_size > MAX_DECK_BYTES:
+        raise DeckError(f"{path} is {info.st_size / 1024 ** 3:.1f} GiB, above the limit of "
+                        f"{MAX_DECK_BYTES / 1024 ** 3:g} GiB for one deck file", at, expected="a smaller deck file")
+    try:
+        with open(path, "rb") as f:
+            data = f.read(MAX_DECK_BYTES + 1)
+    except OSError as exc:
+        raise DeckError(f"cannot read {path}: {exc.strerror}", at) from None
+    if len(data) > MAX_DECK_BYTES:  # it grew while being read
+        raise DeckError(f"{path} is above the limit of {MAX_DECK_BYTES / 1024 ** 3:g} GiB for one deck file", at,
+                        expected="a smaller deck file")
     if b"\x00" in data:
         raise DeckError(f"{path} is not a text file", where or Where(str(path)))
     try:

@@ -1,0 +1,53 @@
+"""Deck files are read only when they are regular files of a bounded size (issue 18: an *INCLUDE of
+/dev/zero or of a FIFO allocated gigabytes or hung before any check)."""
+
+import os
+from pathlib import Path
+
+import pytest
+
+from sphrun.cli import main
+from sphrun.deck import reader
+from sphrun.deck.kfile import read_k
+from sphrun.errors import DeckError
+
+DECK = "*KEYWORD\n*CONTROL_TERMINATION\n1.0e-3\n*INCLUDE\n{inc}\n*END\n"
+
+
+def _deck(tmp_path, inc):
+    p = tmp_path / "main.k"
+    p.write_text(DECK.format(inc=inc))
+    return p
+
+
+def test_include_of_a_device_is_refused_at_its_line(tmp_path, capsys):
+    if not Path("/dev/zero").exists():
+        pytest.skip("no /dev/zero")
+    p = _deck(tmp_path, "/dev/zero")
+    with pytest.raises(DeckError) as e:
+        read_k(p)
+    assert "not a regular file" in str(e.value) and e.value.where.line == 5  # the *INCLUDE's file name card
+    assert main(["check", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert "/dev/zero" in err and "Traceback" not in err
+
+
+@pytest.mark.skipif(not hasattr(os, "mkfifo"), reason="no FIFOs here")
+def test_include_of_a_fifo_is_refused_without_hanging(tmp_path):
+    fifo = tmp_path / "pipe.k"
+    os.mkfifo(fifo)  # opening it for reading would block until a writer comes: it must not be opened
+    with pytest.raises(DeckError, match="not a regular file"):
+        read_k(_deck(tmp_path, "pipe.k"))
+    with pytest.raises(DeckError, match="not a regular file"):
+        read_k(fifo)  # as the main deck too
+
+
+def test_a_deck_above_the_size_limit_is_refused_naming_the_limit(tmp_path, monkeypatch):
+    inc = tmp_path / "big.k"
+    inc.write_text("$ comment\n" * 50)  # 500 bytes
+    monkeypatch.setattr(reader, "MAX_DECK_BYTES", 400)
+    with pytest.raises(DeckError) as e:
+        read_k(_deck(tmp_path, "big.k"))
+    assert "above the limit" in str(e.value) and "GiB" in str(e.value)
+    monkeypatch.setattr(reader, "MAX_DECK_BYTES", 10_000)
+    read_k(_deck(tmp_path, "big.k"))  # within the limit: read
