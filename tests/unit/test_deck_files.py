@@ -51,3 +51,16 @@ def test_a_deck_above_the_size_limit_is_refused_naming_the_limit(tmp_path, monke
     assert "above the limit" in str(e.value) and "GiB" in str(e.value)
     monkeypatch.setattr(reader, "MAX_DECK_BYTES", 10_000)
     read_k(_deck(tmp_path, "big.k"))  # within the limit: read
+
+
+def test_element_sph_nend_of_2e9_is_refused_before_any_allocation(tmp_path, capsys):
+    """NEND 2e9 once allocated a 16 GB id range before looking at the nodes; now the span is checked
+    against the nodes the deck defines first (exit 2 at the NEND field)."""
+    p = tmp_path / "nend.k"
+    p.write_text("*KEYWORD\n*CONTROL_TERMINATION\n1.0e-3\n*SECTION_SPH\n1\n"
+                 "*MAT_ELASTIC\n1,7.85e-9,2.0e5,0.3\n*PART\nbar\n1,1,1\n"
+                 "*NODE\n1,0.0,0.0,0.0\n2,1.0,0.0,0.0\n"
+                 "*ELEMENT_SPH\n1,1,1.0e-9,2000000000\n*END\n")
+    assert main(["check", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert "NEND" in err and "2,000,000,000" in err and "defines only 2 nodes" in err and "Traceback" not in err
