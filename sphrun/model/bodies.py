@@ -127,10 +127,13 @@ def _element_sph(deck: Deck, g: Geometry, refs: PartRefs, mats: dict) -> None:
                 raise ModelError(f"NEND {nend} is smaller than NID {nid}", w, e.full_name, "NEND",
                                  expected="NEND >= NID (or 0)")
             span = (nend or nid) - nid + 1
-            if span > len(g.node_index):  # before allocating the range: NEND 2e9 must not take 16 GB
-                raise ModelError(f"NID {nid} .. NEND {nend} spans {span:,} node ids but the deck defines only "
-                                 f"{len(g.node_index):,} nodes", w, e.full_name, "NEND",
-                                 expected="an NEND within the *NODE ids")
+            if span > len(g.node_index):  # some id is missing: found without allocating the range (NEND 2e9)
+                k = nid
+                while k in g.node_index:
+                    k += 1
+                raise ModelError(f"node {k} of this SPH element is not defined in *NODE (NID {nid} .. NEND {nend} "
+                                 f"spans {span:,} node ids, the deck defines only {len(g.node_index):,} nodes)", w,
+                                 e.full_name, "NEND", expected="an NEND within the *NODE ids")
             ids = np.arange(nid, (nend or nid) + 1, dtype=np.int64)
             missing = [int(i) for i in ids if int(i) not in g.node_index]
             if missing:

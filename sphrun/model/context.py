@@ -53,8 +53,11 @@ class Builder:
             total = 0
         need = count * per
         if total and need > 0.8 * total:
-            raise e.error(f"this generator would create {count:,} {what}, needing about "
-                          f"{need / 2**30:,.1f} GiB; this machine has {total / 2**30:,.1f} GiB", None,
+            n_txt = f"{count:,}" if count < 10 ** 15 else f"{float(count):.3g}"
+            gib = need / 2 ** 30
+            g_txt = f"{gib:,.1f}" if gib < 1e9 else f"{gib:.3g}"
+            raise e.error(f"this generator would create {n_txt} {what}, needing about {g_txt} GiB; this machine "
+                          f"has {total / 2**30:,.1f} GiB", None,
                           expected="a coarser pitch or a smaller body", cls=ModelError)
 
 

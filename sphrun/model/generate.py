@@ -214,6 +214,9 @@ def _cylinder_params(radius, length, pitch) -> tuple[float, float, int, float]:
     R = _positive("radius", radius)
     L = _positive("length", length)
     p = _positive("pitch", pitch)
+    if not (R / p < 1.0e7 and L / p < 1.0e12):  # beyond any lattice a machine holds (and beyond float range)
+        raise ValueError(f"radius/pitch = {R / p:.3g} and length/pitch = {L / p:.3g} would make far too many "
+                         "particles for a lattice: choose a coarser pitch or a smaller body")
     ratio = L / p
     n_layers = int(round(ratio))
     if n_layers < 1 or abs(L - n_layers * p) > LENGTH_RTOL * L:

@@ -64,3 +64,16 @@ def test_element_sph_nend_of_2e9_is_refused_before_any_allocation(tmp_path, caps
     assert main(["check", str(p)]) == 2
     err = capsys.readouterr().err
     assert "NEND" in err and "2,000,000,000" in err and "defines only 2 nodes" in err and "Traceback" not in err
+
+
+@pytest.mark.parametrize("setting", ["SPHRUN_SPH_CYLINDER.PITCH=1e-300", "SPHRUN_SPH_CYLINDER.R=1e300",
+                                     "SPHRUN_SPH_CYLINDER.L=1e300"])
+def test_absurd_generator_sizes_are_deck_errors_not_tracebacks(setting, capsys):
+    """PITCH 1e-300 or R 1e300 overflowed a float in the lattice count (a traceback); L 1e300 printed a
+    300-digit particle count. Now: exit 2 naming the generator, with readable numbers."""
+    deck = str(Path(__file__).resolve().parents[2] / "decks" / "taylor_bar.yaml")
+    assert main(["check", deck, "--set", setting]) == 2
+    err = capsys.readouterr().err
+    assert "SPHRUN_SPH_CYLINDER" in err and "Traceback" not in err
+    assert "far too many particles" in err or "needing about" in err
+    assert max(len(w) for w in err.split()) < 60  # no 300-digit numbers
