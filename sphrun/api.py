@@ -133,12 +133,17 @@ def run(path: str | os.PathLike, outdir: str | os.PathLike | None = None, sets: 
     from .output import Writers
     from .solver.integrator import run_model
 
+    nthreads = int(threads) if threads is not None else numba.get_num_threads()
+    if not 1 <= nthreads <= numba.config.NUMBA_NUM_THREADS:
+        from .errors import DeckError, Where
+
+        raise DeckError(f"--threads {nthreads}: this machine runs 1 to {numba.config.NUMBA_NUM_THREADS} threads",
+                        Where("--threads"), expected=f"--threads N with 1 <= N <= {numba.config.NUMBA_NUM_THREADS}")
     sets = list(sets or [])
     if endtim is not None:
         sets.append(f"CONTROL_TERMINATION.ENDTIM={endtim!r}")
     deck, model, records = build(path, sets, params, lenient)
     out = prepare_outdir(outdir if outdir is not None else Path.cwd() / (Path(path).stem + ".out"), overwrite)
-    nthreads = int(threads) if threads else numba.get_num_threads()
     info = {"deck": str(path), "deck_digest": deck_digest(deck.files), "overrides": records,
             "threads": nthreads, "command": command, "files": deck.files,
             "echo": dumps_k(deck, headers=True).splitlines(),

@@ -50,7 +50,28 @@ class _Ctx:
         return Where(self.fname, line, m.column + 1, max(m.column + 1, c1), text)
 
 
+#: deepest YAML nesting read (a deck needs 4: keyword, card list, card, value); deeper is refused
+MAX_YAML_DEPTH = 64
+
+
+def _depth_ok(text: str) -> bool:
+    """False when flow brackets or indentation could nest deeper than MAX_YAML_DEPTH (a cheap bound, checked
+    before PyYAML's recursive composer, which would exhaust Python's stack on 5000 nested lists)."""
+    depth = best = 0
+    for ch in text:
+        if ch in "[{":
+            depth += 1
+            best = max(best, depth)
+        elif ch in "]}":
+            depth = max(depth - 1, 0)
+    indent = max((len(ln) - len(ln.lstrip(" ")) for ln in text.splitlines() if ln.strip()), default=0)
+    return best <= MAX_YAML_DEPTH and indent <= 2 * MAX_YAML_DEPTH * 4
+
+
 def _compose(text: str, fname: str):
+    if not _depth_ok(text):
+        raise DeckError(f"the YAML nests deeper than {MAX_YAML_DEPTH} levels (a deck needs 4)", Where(fname),
+                        expected="a YAML mapping of keyword names to card sets")
     try:
         return yaml.compose(text, Loader=yaml.SafeLoader)
     except yaml.MarkedYAMLError as exc:
@@ -65,6 +86,9 @@ def _compose(text: str, fname: str):
                         expected="a YAML mapping of keyword names to card sets") from None
     except yaml.YAMLError as exc:
         raise DeckError(f"YAML error: {exc}", Where(fname)) from None
+    except RecursionError:  # a nesting the cheap bound did not see (anchors, aliases)
+        raise DeckError("the YAML nests too deeply to be read", Where(fname),
+                        expected="a YAML mapping of keyword names to card sets") from None
 
 
 def _check_tag(node, ctx: _Ctx) -> None:

@@ -77,3 +77,21 @@ def test_absurd_generator_sizes_are_deck_errors_not_tracebacks(setting, capsys):
     assert "SPHRUN_SPH_CYLINDER" in err and "Traceback" not in err
     assert "far too many particles" in err or "needing about" in err
     assert max(len(w) for w in err.split()) < 60  # no 300-digit numbers
+
+
+@pytest.mark.parametrize("n", ["-1", "0", "4096"])
+def test_threads_out_of_range_is_refused_before_anything_is_written(tmp_path, capsys, n):
+    deck = str(Path(__file__).resolve().parents[2] / "decks" / "taylor_bar.yaml")
+    out = tmp_path / "out"
+    assert main(["run", deck, "-o", str(out), "--threads", n, "--quiet"]) == 2
+    err = capsys.readouterr().err
+    assert "--threads" in err and "Traceback" not in err
+    assert not out.exists()  # refused before the output folder was made
+
+
+def test_yaml_nested_5000_deep_is_a_deck_error(tmp_path, capsys):
+    p = tmp_path / "deep.yaml"
+    p.write_text("TITLE: " + "[" * 5000 + "]" * 5000 + "\n")  # was a RecursionError traceback
+    assert main(["check", str(p)]) == 2
+    err = capsys.readouterr().err
+    assert "nests deeper" in err and "Traceback" not in err
