@@ -97,53 +97,45 @@ def deck_digest(files: list[str]) -> str:
 
 
 def prepare_outdir(outdir: str | os.PathLike, overwrite: bool):
-    """Create OUTDIR; an existing non-empty one needs ``overwrite`` (conventions page)."""
-    import shutil
-    from pathlib import Path
+    """Create OUTDIR; an existing non-empty one needs ``overwrite``, which removes only the files the
+    previous run's run.json lists (:func:`sphrun.output.outdir.prepare`; call it holding the lock)."""
+    from .output.outdir import prepare
 
-    from .errors import DeckError, Where
-
-    out = Path(outdir)
-    if out.exists() and not out.is_dir():
-        raise DeckError(f"output path {out} exists and is not a directory", Where("-o"),
-                        expected="a directory path")
-    if out.exists() and any(out.iterdir()):
-        if not overwrite:
-            raise DeckError(f"output directory {out} is not empty", Where("-o"),
-                            expected="--overwrite to replace it, or another -o OUTDIR")
-        for child in out.iterdir():
-            if child.is_dir():
-                shutil.rmtree(child)
-            else:
-                child.unlink()
-    out.mkdir(parents=True, exist_ok=True)
-    return out
+    return prepare(outdir, overwrite)
 
 
 def run(path: str | os.PathLike, outdir: str | os.PathLike | None = None, sets: list[str] | None = None,
         params: dict | None = None, endtim: float | None = None, threads: int | None = None,
         fields: bool = True, overwrite: bool = False, observer=None, lenient: bool = False,
         command: str = ""):
-    """Run a deck: build the model, run the solver with the writers; returns the RunResult."""
+    """Run a deck: build the model, run the solver with the writers; returns the RunResult.
+
+    The output directory is locked while the run writes there and ``overwrite`` removes only what a
+    previous run wrote (:mod:`sphrun.output.outdir`).
+    """
     from pathlib import Path
 
     import numba
 
     from .deck.kfile import dumps_k
     from .output import Writers
+    from .output.outdir import OutdirLock
     from .solver.integrator import run_model
 
     sets = list(sets or [])
     if endtim is not None:
         sets.append(f"CONTROL_TERMINATION.ENDTIM={endtim!r}")
     deck, model, records = build(path, sets, params, lenient)
-    out = prepare_outdir(outdir if outdir is not None else Path.cwd() / (Path(path).stem + ".out"), overwrite)
-    nthreads = int(threads) if threads else numba.get_num_threads()
-    info = {"deck": str(path), "deck_digest": deck_digest(deck.files), "overrides": records,
-            "threads": nthreads, "command": command, "files": deck.files,
-            "echo": dumps_k(deck, headers=True).splitlines(),
-            "form": model.control.form, "sph_particles": len(model.particles), "solid_elements": len(model.hexes)}
-    writers = Writers(model, out, info, fields=fields)
-    result = run_model(model, writers, observer, threads=nthreads)
+    out = Path(outdir) if outdir is not None else Path.cwd() / (Path(path).stem + ".out")
+    with OutdirLock.acquire(out, command):
+        prepare_outdir(out, overwrite)
+        nthreads = int(threads) if threads else numba.get_num_threads()
+        info = {"deck": str(path), "deck_digest": deck_digest(deck.files), "overrides": records,
+                "threads": nthreads, "command": command, "files": deck.files,
+                "echo": dumps_k(deck, headers=True).splitlines(),
+                "form": model.control.form, "sph_particles": len(model.particles),
+                "solid_elements": len(model.hexes)}
+        writers = Writers(model, out, info, fields=fields)
+        result = run_model(model, writers, observer, threads=nthreads)
     result.outdir = out
     return result

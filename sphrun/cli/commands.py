@@ -130,7 +130,9 @@ def _print_check(rep: dict) -> None:
 @click.option("--endtim", type=float, default=None, help="Same as --set CONTROL_TERMINATION.ENDTIM=T.")
 @click.option("--threads", type=int, default=None, help="Numba threads (default: all cores).")
 @click.option("--no-fields", is_flag=True, help="Do not write d3plot field states (the final state is still written).")
-@click.option("--overwrite", is_flag=True, help="Replace the contents of an existing output directory.")
+@click.option("--overwrite", is_flag=True,
+              help="Replace a previous run's files in OUTDIR (only those its run.json lists; anything else "
+                   "there makes the run refuse to start, deleting nothing).")
 @click.option("--restart", type=click.Path(dir_okay=False), default=None, help="Continue from a d3dump restart file.")
 @click.option("--lenient", is_flag=True, help="Warn instead of failing on physics sphrun does not implement.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
