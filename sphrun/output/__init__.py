@@ -39,11 +39,9 @@ from pathlib import Path
 from .. import log as _log
 from .fields import FieldWriter
 from .history import CHUNK, FLUSH_S, Cadence, make_histories
-from .manifest import Manifest, RunLog, now_iso, start_lines, summary_lines
+from .manifest import FINISHED, Manifest, RunLog, now_iso, start_lines, summary_lines
 
 __all__ = ["Writers"]
-
-FINISHED = ("endtim", "endcyc")
 
 
 class Writers:

@@ -8,7 +8,15 @@ first)::
     deck, title, command, message, started, ended (ISO-8601 local time with offset; ended null
     while running), particles, nodes, elements, particle_steps_per_s, dt, energy_ratio,
     numpy_version, numba_version, meshio_version, outputs (the DT of each DATABASE card),
-    files (every file written, relative to the output directory, sorted), writer_errors
+    files (every file written, relative to the output directory, sorted), writer_errors,
+    updated (when this run.json was written), termination
+
+``termination`` is null while the run goes on (``stop_reason`` ``"running"``; found so after the
+run ended, the run was killed before it could close), else ``{"normal", "reason", "time", "cycle",
+"message", "signal"}``: ``normal`` true for a finished run (``endtim``, ``endcyc``: exit code 0), false
+for every other stop (error termination); ``reason`` = ``stop_reason``; ``time``, ``cycle`` reached;
+``message`` as the top-level one; ``signal`` the name of the signal that ended an ``interrupted`` run
+("SIGINT", "SIGTERM", "SIGHUP"; null otherwise or when unknown).
 
 plus any other key of the ``info`` dict the loop passes, never overriding the above: ``info["files"]``
 (the deck's input files) becomes ``deck_files``, any other clash ``info_<key>``. Choices:
@@ -18,8 +26,13 @@ element steps (0 when wall_s is 0); ``wall_s`` runs from ``Writers.start`` to ``
 ``run.log`` is plain text opened in append mode and flushed at every write: a header (version,
 date, deck, command), the resolved-input echo lines from ``info["echo"]``, every interpretation
 of ``Model.interpretations`` and of the solver (``RunResult.notes``), the warnings collected so far
-(:mod:`sphrun.log`), notes the writers add while running, then the end-of-run summary. Appending (not truncating) keeps the log of a run
-that continues in place (restart); a fresh output directory starts an empty log.
+(:mod:`sphrun.log`), notes the writers add while running, then the end-of-run summary. Appending
+(not truncating) keeps the log of a run that continues in place (restart); a fresh output directory
+starts an empty log. The summary's last line is the termination line, as LS-DYNA's (``normal`` of
+``termination`` chooses the first words; then the reason, the signal, time, cycle and message)::
+
+     N o r m a l    t e r m i n a t i o n    endtim at t = 3.000000e-03, cycle 8123: reached ENDTIM 0.003
+     E r r o r   t e r m i n a t i o n    interrupted (SIGTERM) at t = 2.859740e-06, cycle 8: interrupted at ...
 """
 
 from __future__ import annotations
@@ -32,6 +45,7 @@ from pathlib import Path
 from .. import __version__
 from ..fileio import atomic_write_text
 
+FINISHED = ("endtim", "endcyc")  # stop reasons of a normal termination
 STANDARD_KEYS = ("sphrun_version", "deck_digest", "overrides", "threads", "stop_reason", "cycles", "time",
                  "wall_s")
 
@@ -92,7 +106,8 @@ class Manifest:
         self.started = now_iso()
 
     def document(self, state=None, stop_reason: str = "running", message: str = "", wall_s: float = 0.0,
-                 files: list[str] | None = None, errors: list[str] | None = None, ended: str | None = None) -> dict:
+                 files: list[str] | None = None, errors: list[str] | None = None, ended: str | None = None,
+                 signal: str | None = None) -> dict:
         m, info = self.model, self.info
         n, nn, ne = len(m.particles), len(m.nodes), len(m.hexes)
         cycles = int(state.cycle) if state is not None else 0
@@ -124,6 +139,10 @@ class Manifest:
                         "sphout": o.sphout, "d3plot": o.d3plot, "d3dump": o.d3dump},
             "files": sorted(files or []),
             "writer_errors": list(errors or []),
+            "updated": now_iso(),
+            "termination": None if stop_reason == "running" else {
+                "normal": stop_reason in FINISHED, "reason": stop_reason, "time": t, "cycle": cycles,
+                "message": message or "", "signal": signal},
         }
         for k, v in info.items():
             if k in CONSUMED:
@@ -186,4 +205,17 @@ def summary_lines(doc: dict) -> list[str]:
         L.append("  writer errors:")
         L += [f"    {e}" for e in doc["writer_errors"]]
     L.append("  files: " + ", ".join(doc["files"]))
+    L.append(termination_line(doc))
     return L
+
+
+def termination_line(doc: dict) -> str:
+    """LS-DYNA's closing line, with sphrun's stop reason, time and cycle (see the module docstring)."""
+    term = doc.get("termination") or {}
+    head = " N o r m a l    t e r m i n a t i o n" if term.get("normal") else " E r r o r   t e r m i n a t i o n"
+    reason = str(term.get("reason", doc.get("stop_reason")))
+    if term.get("signal"):
+        reason += f" ({term['signal']})"
+    msg = term.get("message") or ""
+    return (f"{head}    {reason} at t = {float(term.get('time', doc.get('time', 0.0))):.6e}, "
+            f"cycle {term.get('cycle', doc.get('cycles'))}" + (f": {msg}" if msg else ""))

@@ -1,7 +1,7 @@
 """The output directory (issue #18, conventions page "Output directory"): ``--overwrite`` removes only
 what a previous run listed in its run.json and refuses a folder holding anything else, deleting
 nothing; ``<OUTDIR>/.lock`` refuses a second run into a folder in use, naming the process, and a
-stale lock is taken over."""
+stale lock is taken over; the termination record in run.json and run.log."""
 
 import json
 import os
@@ -210,7 +210,7 @@ def test_the_lock_is_held_during_the_run_and_removed_after_it_and_after_an_error
         api.run(box, out, fields=False, overwrite=True, observer=boom)
     assert not (out / LOCK_NAME).exists()
     doc = json.loads((out / "run.json").read_text())
-    assert doc["stop_reason"] == "error"
+    assert doc["stop_reason"] == "error" and doc["termination"]["normal"] is False
 
 
 def test_a_refused_folder_keeps_no_lock_and_a_missing_folder_is_created(box, tmp_path):
@@ -223,3 +223,27 @@ def test_a_refused_folder_keeps_no_lock_and_a_missing_folder_is_created(box, tmp
     deep = tmp_path / "a" / "b" / "c"
     api.run(box, deep, fields=False)
     assert (deep / "run.json").exists() and not (deep / LOCK_NAME).exists()
+
+
+# ------------------------------------------------------------------------------------------------
+# termination record
+# ------------------------------------------------------------------------------------------------
+def test_termination_line_and_record(box, tmp_path):
+    out = tmp_path / "out"
+    assert run_cli(box, "-o", out, "--no-fields") == 0
+    doc = json.loads((out / "run.json").read_text())
+    term = doc["termination"]
+    assert term == {"normal": True, "reason": "endcyc", "time": doc["time"], "cycle": 3, "message": doc["message"],
+                    "signal": None}
+    last = (out / "run.log").read_text().splitlines()[-1]
+    assert last.startswith(" N o r m a l    t e r m i n a t i o n    endcyc at t = ")
+    assert last.endswith(f"cycle 3: {doc['message']}")
+
+    # DTMIN larger than 1 stops before the first step: an error termination with its reason
+    assert run_cli(box, "-o", out, "--overwrite", "--no-fields", "--set", "CONTROL_TERMINATION.DTMIN=1.5") == 3
+    doc = json.loads((out / "run.json").read_text())
+    assert doc["termination"]["normal"] is False and doc["termination"]["reason"] == "dtmin"
+    assert doc["termination"]["cycle"] == 0 and doc["termination"]["time"] == 0.0
+    last = (out / "run.log").read_text().splitlines()[-1]
+    assert last.startswith(" E r r o r   t e r m i n a t i o n    dtmin at t = 0.000000e+00, cycle 0: ")
+    assert "DTMIN" in last
