@@ -8,7 +8,9 @@ from __future__ import annotations
 
 import os
 
+from . import signals
 from .deck import Deck, load_deck, save_deck
+from .errors import SphrunError
 
 
 def convert(src: str | os.PathLike, dst: str | os.PathLike, lsdyna: bool = False,
@@ -111,31 +113,49 @@ def run(path: str | os.PathLike, outdir: str | os.PathLike | None = None, sets: 
     """Run a deck: build the model, run the solver with the writers; returns the RunResult.
 
     The output directory is locked while the run writes there and ``overwrite`` removes only what a
-    previous run wrote (:mod:`sphrun.output.outdir`).
+    previous run wrote (:mod:`sphrun.output.outdir`); SIGTERM and SIGHUP end the run as Ctrl-C does,
+    with its outputs flushed and stop reason ``interrupted`` (:mod:`sphrun.signals`, main thread only).
     """
     from pathlib import Path
 
-    import numba
+    restore = signals.install()  # the command line has installed it already: then a no-op
+    try:
+        import numba
 
-    from .deck.kfile import dumps_k
-    from .output import Writers
-    from .output.outdir import OutdirLock
-    from .solver.integrator import run_model
+        from .deck.kfile import dumps_k
+        from .output import Writers
+        from .output.outdir import OutdirLock
+        from .solver.integrator import run_model
 
-    sets = list(sets or [])
-    if endtim is not None:
-        sets.append(f"CONTROL_TERMINATION.ENDTIM={endtim!r}")
-    deck, model, records = build(path, sets, params, lenient)
-    out = Path(outdir) if outdir is not None else Path.cwd() / (Path(path).stem + ".out")
-    with OutdirLock.acquire(out, command):
-        prepare_outdir(out, overwrite)
-        nthreads = int(threads) if threads else numba.get_num_threads()
-        info = {"deck": str(path), "deck_digest": deck_digest(deck.files), "overrides": records,
-                "threads": nthreads, "command": command, "files": deck.files,
-                "echo": dumps_k(deck, headers=True).splitlines(),
-                "form": model.control.form, "sph_particles": len(model.particles),
-                "solid_elements": len(model.hexes)}
-        writers = Writers(model, out, info, fields=fields)
-        result = run_model(model, writers, observer, threads=nthreads)
+        sets = list(sets or [])
+        if endtim is not None:
+            sets.append(f"CONTROL_TERMINATION.ENDTIM={endtim!r}")
+        deck, model, records = build(path, sets, params, lenient)
+        out = Path(outdir) if outdir is not None else Path.cwd() / (Path(path).stem + ".out")
+        with OutdirLock.acquire(out, command):
+            prepare_outdir(out, overwrite)
+            nthreads = int(threads) if threads else numba.get_num_threads()
+            info = {"deck": str(path), "deck_digest": deck_digest(deck.files), "overrides": records,
+                    "threads": nthreads, "command": command, "files": deck.files,
+                    "echo": dumps_k(deck, headers=True).splitlines(),
+                    "form": model.control.form, "sph_particles": len(model.particles),
+                    "solid_elements": len(model.hexes)}
+            writers = Writers(model, out, info, fields=fields)
+            try:
+                result = run_model(model, writers, observer, threads=nthreads)
+            except BaseException as exc:  # before or after the time loop: still close the outputs
+                reason = "interrupted" if isinstance(exc, KeyboardInterrupt) else "error"
+                writers.close(writers.state, reason, _escaped(exc, writers.state))
+                raise
+    finally:
+        restore()
     result.outdir = out
     return result
+
+
+def _escaped(exc: BaseException, state) -> str:
+    """run.json's message for an exception that escaped the solver (set-up, or between loop and close)."""
+    if isinstance(exc, KeyboardInterrupt):
+        where = f"t = {state.t:.6e}, cycle {state.cycle}" if state is not None else "before the first cycle"
+        return f"interrupted at {where}"
+    return str(exc) if isinstance(exc, SphrunError) else f"{type(exc).__name__}: {exc}"

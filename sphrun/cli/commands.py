@@ -7,7 +7,7 @@ import sys
 
 import click
 
-from .. import __version__
+from .. import __version__, signals
 from ..errors import SphrunError
 from .console import console_out
 from .kernels import kernels as kernels_cmd
@@ -284,14 +284,27 @@ cli.add_command(kernels_cmd)
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Console entry point: run the click group, turning user errors into exit code 2."""
+    """Console entry point: run the click group, turning user errors into exit code 2.
+
+    SIGTERM and SIGHUP end a command as Ctrl-C does (:mod:`sphrun.signals`, installed here unless
+    the process did it already): a run stops with ``interrupted`` and its outputs written; before or
+    outside a run, one line on stderr. Both exit with 130."""
+    restore = signals.install()
+    try:
+        return _main(argv)
+    finally:
+        restore()
+
+
+def _main(argv: list[str] | None) -> int:
     try:
         cli.main(args=argv, prog_name="sphrun", standalone_mode=False)
     except SphrunError as err:
         click.echo(render_error(err), err=True)
         return err.exit_code
-    except click.exceptions.Abort:
-        click.echo("interrupted", err=True)
+    except (click.exceptions.Abort, KeyboardInterrupt):
+        sig = signals.received()
+        click.echo("interrupted" + (f" ({sig})" if sig else ""), err=True)
         return 130
     except click.ClickException as err:
         err.show()
@@ -301,5 +314,6 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def _entry() -> None:  # pragma: no cover - thin wrapper for setuptools
+def _entry() -> None:  # pragma: no cover - the former console script; now sphrun.__main__:main
+    signals.install()
     sys.exit(main())

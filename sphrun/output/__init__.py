@@ -18,6 +18,16 @@ jumps over several output times writes one sample. ``fields=False`` (``--no-fiel
 field state at all; otherwise states follow the d3plot DT and a final state is always written at
 close.
 
+Progress: while the run goes on, at most every ``progress_s`` seconds of wall time (default
+:data:`PROGRESS_S`) and at the first step after that, every history buffer is flushed and run.json
+rewritten with ``stop_reason`` ``"running"``, the time and cycle reached and the files so far, so a
+run killed with ``kill -9`` leaves a run.json that says how far it got and histories that reach as
+far. Before a field state is written, run.json lists its file (and the .pvd), so the list always
+covers what a killed run left behind (``--overwrite`` removes only listed files,
+:mod:`.outdir`). The output of a step, the progress update and ``close`` run as
+:func:`sphrun.signals.critical` sections: a SIGTERM, SIGHUP or Ctrl-C arriving there cannot cut a
+record or a flush in two; it stops the run right after the step's output (close: after close).
+
 ``close`` is idempotent and safe after an exception or Ctrl-C: it writes the histories' last
 samples (a final sample when the state moved past the last one taken), flushes every buffer, writes
 the final field state, run.json (with ``stop_reason``, ``message``) and the run.log summary. Each of
@@ -37,16 +47,19 @@ import time as _time
 from pathlib import Path
 
 from .. import log as _log
+from .. import signals as _signals
 from .fields import FieldWriter
 from .history import CHUNK, FLUSH_S, Cadence, make_histories
 from .manifest import FINISHED, Manifest, RunLog, now_iso, start_lines, summary_lines
 
 __all__ = ["Writers"]
 
+PROGRESS_S = 2.0  # wall-clock seconds between two progress updates of run.json (and history flushes)
+
 
 class Writers:
     def __init__(self, model, outdir, info: dict | None = None, fields: bool = True, chunk: int = CHUNK,
-                 flush_s: float = FLUSH_S):
+                 flush_s: float = FLUSH_S, progress_s: float = PROGRESS_S):
         self.model = model
         self.outdir = Path(outdir)
         self.outdir.mkdir(parents=True, exist_ok=True)
@@ -58,6 +71,9 @@ class Writers:
         self.manifest = Manifest(model, self.outdir, self.info)
         self.runlog = RunLog(self.outdir)
         self._t0 = _time.perf_counter()
+        self.progress_s = float(progress_s)
+        self._progress_at = _time.monotonic()
+        self.state = None  # the last state handed in (close falls back on it)
         self._next = -math.inf
         self._started = False
         self._closed = False
@@ -80,7 +96,7 @@ class Writers:
         return any(h.name == "sphout" and h.cadence.due(t) for h in self.histories)
 
     def files(self) -> list[str]:
-        """Every file written so far, relative to the output directory."""
+        """Every file written so far, relative to the output directory (run.json once it exists)."""
         paths = [p for h in self.histories for p in h.files()]
         if self.fields is not None:
             paths += self.fields.files()
@@ -97,47 +113,69 @@ class Writers:
     def start(self, state, notes=()) -> None:
         """Open the outputs at the initial state; ``notes``: what the solver noticed (run log
         interpretations, after the model's)."""
-        self._t0 = _time.perf_counter()
-        self.manifest.started = now_iso()
-        self._started = True
-        self._log_start(notes)
-        for h in self.histories:
-            h.open()
-            h.maybe_sample(state)
-        if self.fields is not None and self.field_cadence.due(state.t):
-            self.fields.write(state)
-            self.field_cadence.advance(state.t)
-        self._update_next()
-        self.manifest.write(state, "running", "", 0.0, self.files())
+        with _signals.critical():
+            self._t0 = _time.perf_counter()
+            self.manifest.started = now_iso()
+            self._started = True
+            self.state = state
+            planned = ["run.log"] + [p.relative_to(self.outdir).as_posix() for h in self.histories
+                                     for p in (h.path, h.csv_path)]
+            self._running(state, planned)  # run.json first: it lists every file before it exists
+            self._log_start(notes)
+            for h in self.histories:
+                h.open()
+                h.maybe_sample(state)
+            if self.fields is not None and self.field_cadence.due(state.t):
+                self._write_fields(state)
+                self.field_cadence.advance(state.t)
+            self._update_next()
+            self._running(state)
 
     def step(self, state) -> bool:
-        """Write whatever output is due at this state; True when something was written."""
-        if state.t < self._next:
+        """Write whatever output is due at this state (and the progress update when due); True when
+        some output was written."""
+        self.state = state
+        progress = _time.monotonic() - self._progress_at >= self.progress_s
+        if state.t < self._next and not progress:
             return False
         wrote = False
-        for h in self.histories:
-            wrote |= h.maybe_sample(state)
-        if self.fields is not None and self.field_cadence.due(state.t):
-            self.fields.write(state)
-            self.field_cadence.advance(state.t)
-            wrote = True
-        self._update_next()
+        with _signals.critical():
+            if state.t >= self._next:
+                for h in self.histories:
+                    wrote |= h.maybe_sample(state)
+                if self.fields is not None and self.field_cadence.due(state.t):
+                    self._write_fields(state)
+                    self.field_cadence.advance(state.t)
+                    wrote = True
+                self._update_next()
+            if progress:
+                self.progress(state)
         return wrote
 
+    def progress(self, state) -> None:
+        """Flush the histories and rewrite run.json as "running" at ``state`` (see the module docstring)."""
+        with _signals.critical():
+            self._running(state)
+
     def flush(self) -> None:
-        for h in self.histories:
-            h.flush()
+        with _signals.critical():
+            for h in self.histories:
+                h.flush()
 
     def close(self, state, stop_reason: str, message: str = "") -> dict | None:
         if self._closed:
             return self.document
+        with _signals.critical(deliver=False):  # a signal now must not cut the flush short
+            return self._close(state, stop_reason, message)
+
+    def _close(self, state, stop_reason: str, message: str) -> dict | None:
         self._closed = True
         errors = self.errors
         first: list[BaseException] = []
 
-        def attempt(what, fn, *a):
+        def attempt(what, fn, *a, **kw):
             try:
-                return fn(*a)
+                return fn(*a, **kw)
             except Exception as exc:  # noqa: BLE001 - recorded, see the module docstring
                 errors.append(f"{what}: {type(exc).__name__}: {exc}")
                 first.append(exc)
@@ -153,8 +191,8 @@ class Writers:
                     attempt(h.name, h.sample, state)
         for h in self.histories:
             attempt(h.name, h.flush)
-        if self.fields is not None and state is not None:
-            attempt("d3plot", self.fields.write_final, state)
+        if self.fields is not None and state is not None and not self.fields.written(state):
+            attempt("d3plot", self._write_fields, state)  # the final state
         wall = _time.perf_counter() - self._t0
         new_warn = _log.messages()[self._nwarn:]
         if new_warn:
@@ -164,9 +202,11 @@ class Writers:
         for extra in ("run.json", "run.log"):
             if extra not in files:
                 files.append(extra)
-        doc = attempt("run.json", self.manifest.write, state, stop_reason, message, wall, files, errors, ended)
+        sig = _signals.received() if stop_reason == "interrupted" else None
+        doc = attempt("run.json", self.manifest.write, state, stop_reason, message, wall, files, errors, ended,
+                      signal=sig)
         if doc is None:
-            doc = self.manifest.document(state, stop_reason, message, wall, files, errors, ended)
+            doc = self.manifest.document(state, stop_reason, message, wall, files, errors, ended, signal=sig)
         self.document = doc
         try:
             self.runlog.write(summary_lines(doc))
@@ -180,6 +220,20 @@ class Writers:
         return doc
 
     # -- internals --------------------------------------------------------------------------------
+    def _running(self, state, extra=()) -> None:
+        """Flush the histories, then run.json as "running" at ``state`` (so it never claims more than the
+        histories hold), listing the files so far and ``extra`` (about to be written)."""
+        for h in self.histories:
+            if h.opened:
+                h.flush()
+        files = sorted(set(self.files()) | set(extra) | {"run.json"})
+        self.manifest.write(state, "running", "", _time.perf_counter() - self._t0, files)
+        self._progress_at = _time.monotonic()
+
+    def _write_fields(self, state) -> None:
+        self._running(state, self.fields.next_files())  # listed before the file exists
+        self.fields.write(state)
+
     def _update_next(self) -> None:
         times = [h.cadence.next_time for h in self.histories]
         if self.fields is not None:

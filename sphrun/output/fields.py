@@ -135,10 +135,13 @@ class FieldWriter:
         self.last_cycle: int | None = None
         self.last_time: float | None = None
 
+    def next_files(self) -> list[str]:
+        """The files the next :meth:`write` creates or rewrites (relative to the output directory)."""
+        return [f"{FIELD_DIR}/state_{len(self.states):04d}.vtu", PVD_NAME]
+
     def write(self, state) -> Path:
         self.dir.mkdir(parents=True, exist_ok=True)
-        k = len(self.states)
-        rel = f"{FIELD_DIR}/state_{k:04d}.vtu"
+        rel = self.next_files()[0]
         path = self.outdir / rel
         mesh = build_mesh(self.model, state)
         atomic_write(path, lambda tmp: meshio.write(tmp, mesh, file_format="vtu"))
@@ -147,11 +150,13 @@ class FieldWriter:
         atomic_text(self.pvd, pvd_text(self.states))
         return path
 
+    def written(self, state) -> bool:
+        """True when the last state written is this one."""
+        return self.last_cycle == int(state.cycle) and self.last_time == float(state.t)
+
     def write_final(self, state) -> Path | None:
         """The final state, unless the last state written is already this one."""
-        if self.last_cycle == int(state.cycle) and self.last_time == float(state.t):
-            return None
-        return self.write(state)
+        return None if self.written(state) else self.write(state)
 
     def files(self) -> list[Path]:
         out = [self.outdir / rel for _, rel in self.states]

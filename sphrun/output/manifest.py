@@ -1,15 +1,17 @@
 """The run manifest ``run.json`` and the run log ``run.log``.
 
 ``run.json`` is written atomically (temporary name + rename) when the writers start, with
-``stop_reason`` ``"running"``, and again when they close. Keys (the conventions page's minimum
-first)::
+``stop_reason`` ``"running"``, again while the run goes on (at most every few seconds, and before
+each field state, :mod:`sphrun.output`: so a run killed with ``kill -9`` leaves one that says how far
+it got) and when they close. Keys (the conventions page's minimum first)::
 
     sphrun_version, deck_digest, overrides, threads, stop_reason, cycles, time, wall_s,
     deck, title, command, message, started, ended (ISO-8601 local time with offset; ended null
     while running), particles, nodes, elements, particle_steps_per_s, dt, energy_ratio,
     numpy_version, numba_version, meshio_version, outputs (the DT of each DATABASE card),
-    files (every file written, relative to the output directory, sorted), writer_errors,
-    updated (when this run.json was written), termination
+    files (every file written, relative to the output directory, sorted; while running also the
+    file being written at that moment), writer_errors, updated (when this run.json was written),
+    termination
 
 ``termination`` is null while the run goes on (``stop_reason`` ``"running"``; found so after the
 run ended, the run was killed before it could close), else ``{"normal", "reason", "time", "cycle",

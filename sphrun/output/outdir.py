@@ -9,7 +9,8 @@ host, since, command). A lock of this host whose process is gone (no such pid, a
 now belongs to a process started at another time) is stale: it is taken over with a warning. A
 lock of another host cannot be checked and is never taken over; nor is a ``.lock`` that is not
 sphrun's (not its JSON): the message says to remove it when no run uses the folder. The lock is
-removed when the run ends, also after an error or Ctrl-C; after ``kill -9`` it stays, and is stale for the next run. (Two runs that find the same stale lock at the same
+removed when the run ends, also after an error or a signal (:mod:`sphrun.signals`); after ``kill
+-9`` it stays, and is stale for the next run. (Two runs that find the same stale lock at the same
 instant could both take it over; sphrun does not guard that window of a few microseconds.)
 
 **What ``--overwrite`` removes.** Only the files the previous run's ``run.json`` lists under
@@ -32,6 +33,7 @@ import socket
 from pathlib import Path, PurePosixPath
 
 from .. import log as _log
+from .. import signals as _signals
 from ..errors import DeckError, Where
 from .manifest import now_iso
 
@@ -164,17 +166,18 @@ class OutdirLock:
         return holder
 
     def release(self) -> None:
-        """Remove the lock if it is still this process's."""
-        try:
-            holder = json.loads(self.path.read_text(encoding="utf-8"))
-        except (OSError, ValueError):
-            return
-        if isinstance(holder, dict) and holder.get("pid") == self.info["pid"] \
-                and holder.get("started") == self.info["started"]:
+        """Remove the lock if it is still this process's (a signal now does not stop that)."""
+        with _signals.critical(deliver=False):
             try:
-                self.path.unlink()
-            except FileNotFoundError:
-                pass
+                holder = json.loads(self.path.read_text(encoding="utf-8"))
+            except (OSError, ValueError):
+                return
+            if isinstance(holder, dict) and holder.get("pid") == self.info["pid"] \
+                    and holder.get("started") == self.info["started"]:
+                try:
+                    self.path.unlink()
+                except FileNotFoundError:
+                    pass
 
     def __enter__(self):
         return self

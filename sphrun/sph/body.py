@@ -285,8 +285,10 @@ class SPHBody:
         return f"non-finite position, velocity or smoothing length at t = {t:.6e}, cycle {cycle}, particles {ids}"
 
     def before_output(self) -> None:
-        """Outputs that report neighbour counts (fields, sphout) get those of the current state."""
-        self.count_neighbours()
+        """Outputs that report neighbour counts (fields, sphout) get those of the current state (none
+        before the first neighbour build, e.g. a run interrupted while it starts)."""
+        if self.passes.lists is not None:
+            self.count_neighbours()
 
     def count_neighbours(self) -> None:
         st = self.state

@@ -397,9 +397,10 @@ def test_chunked_flush_and_crash(mixed, tmp_path):
     dt = 1.1e-6  # every step is an output step
     for c in range(1, 4):
         w.step(make_state(mixed, c * dt, c, seed=c, dt=dt))
-    # chunks of two samples are on disk before close, as complete lines
+    # start flushes the t = 0 sample (with run.json "running" at t = 0), then chunks of two samples
+    # are on disk before close, as complete lines; cycle 3 is still in the buffer
     _, rows = read_csv(tmp_path / "glstat.csv")
-    assert [int(r[-1]) for r in rows] == [0, 1, 2, 3]
+    assert [int(r[-1]) for r in rows] == [0, 1, 2]
     assert (tmp_path / "glstat.csv").read_text().endswith("\n")
     try:
         raise FloatingPointError("non-finite velocity")
