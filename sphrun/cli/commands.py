@@ -7,7 +7,7 @@ import sys
 
 import click
 
-from .. import __version__
+from .. import __version__, signals
 from ..errors import SphrunError
 from .console import console_out
 from .kernels import kernels as kernels_cmd
@@ -130,7 +130,9 @@ def _print_check(rep: dict) -> None:
 @click.option("--endtim", type=float, default=None, help="Same as --set CONTROL_TERMINATION.ENDTIM=T.")
 @click.option("--threads", type=int, default=None, help="Numba threads (default: all cores).")
 @click.option("--no-fields", is_flag=True, help="Do not write d3plot field states (the final state is still written).")
-@click.option("--overwrite", is_flag=True, help="Replace the contents of an existing output directory.")
+@click.option("--overwrite", is_flag=True,
+              help="Replace a previous run's files in OUTDIR (only those its run.json lists; anything else "
+                   "there makes the run refuse to start, deleting nothing).")
 @click.option("--restart", type=click.Path(dir_okay=False), default=None, help="Continue from a d3dump restart file.")
 @click.option("--lenient", is_flag=True, help="Warn instead of failing on physics sphrun does not implement.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
@@ -282,14 +284,27 @@ cli.add_command(kernels_cmd)
 
 
 def main(argv: list[str] | None = None) -> int:
-    """Console entry point: run the click group, turning user errors into exit code 2."""
+    """Console entry point: run the click group, turning user errors into exit code 2.
+
+    SIGTERM and SIGHUP end a command as Ctrl-C does (:mod:`sphrun.signals`, installed here unless
+    the process did it already): a run stops with ``interrupted`` and its outputs written; before or
+    outside a run, one line on stderr. Both exit with 130."""
+    restore = signals.install()
+    try:
+        return _main(argv)
+    finally:
+        restore()
+
+
+def _main(argv: list[str] | None) -> int:
     try:
         cli.main(args=argv, prog_name="sphrun", standalone_mode=False)
     except SphrunError as err:
         click.echo(render_error(err), err=True)
         return err.exit_code
-    except click.exceptions.Abort:
-        click.echo("interrupted", err=True)
+    except (click.exceptions.Abort, KeyboardInterrupt):
+        sig = signals.received()
+        click.echo("interrupted" + (f" ({sig})" if sig else ""), err=True)
         return 130
     except click.ClickException as err:
         err.show()
@@ -299,5 +314,6 @@ def main(argv: list[str] | None = None) -> int:
     return 0
 
 
-def _entry() -> None:  # pragma: no cover - thin wrapper for setuptools
+def _entry() -> None:  # pragma: no cover - the former console script; now sphrun.__main__:main
+    signals.install()
     sys.exit(main())
