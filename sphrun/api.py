@@ -72,6 +72,7 @@ def check(path: str | os.PathLike, sets: list[str] | None = None, params: dict |
         "parts": parts,
         "form": model.control.form,
         "form_name": FORM_NAMES.get(model.control.form, ""),
+        "reference_neighbours": _reference_neighbours(model),
         "kernel": kernel_name(kernels[0]) if len(kernels) == 1 else [kernel_name(k) for k in kernels] or None,
         "dt_estimate": dt if math.isfinite(dt) else None,
         "dt_controlled_by": controlled_by,
@@ -85,6 +86,21 @@ def check(path: str | os.PathLike, sets: list[str] | None = None, params: dict |
         "interpretations": model.interpretations,
         "files": deck.files,
     }
+
+
+def _reference_neighbours(model) -> dict | None:
+    """{min, mean, max} of the reference neighbours per particle of a FORM 7/8 model (``sphrun check``),
+    symmetry ghosts included; None for the other forms."""
+    if model.formulation is None or not model.formulation.total_lagrangian:
+        return None
+    from .solver.integrator import Integrator
+
+    body = Integrator(model).sph
+    inter = body.interacting(0.0)
+    body.passes.build(inter)
+    body.passes.neighbour_counts(inter, body.state.nneigh)
+    nn = body.state.nneigh[inter]
+    return {"min": int(nn.min()), "mean": float(nn.mean()), "max": int(nn.max())} if len(nn) else None
 
 
 def deck_digest(files: list[str]) -> str:

@@ -109,6 +109,10 @@ def _print_check(rep: dict) -> None:
     con.print(t)
     if rep["particles"]:
         con.print(f"FORM {rep['form']}: {rep['form_name']}")
+        rn = rep.get("reference_neighbours")
+        if rn:
+            con.print(f"reference neighbours per particle (FORM 7/8, fixed): min {rn['min']}, mean {rn['mean']:.1f}, "
+                      f"max {rn['max']}")
     if rep["dt_estimate"]:
         con.print(f"stable time step ~ {rep['dt_estimate']:.4g} (controlled by {rep['dt_controlled_by']}); "
                   f"~ {rep['steps_estimate']} steps to ENDTIM {rep['endtim']:g}")

@@ -5,7 +5,7 @@ The formulation (CONTROL_SPH FORM) becomes ``Model.formulation``, the :class:`sp
 the pair loops read, decided here by :func:`sphrun.sph.forms.spec`:
 
 * a model with SPH parts (a ``*PART`` whose section is a ``*SECTION_SPH``): a FORM sphrun does not
-  run (4; 7 and 8, not implemented yet; 9, 10, 12, 13, 15, 16, out of scope) is a ModelError at
+  run (4; 9, 10, 12, 13, 15, 16, out of scope; any other number) is a ModelError at
   CONTROL_SPH FORM (exit code 2, ``--lenient`` does not change it: the solver cannot run without a
   formulation), so ``sphrun check`` and ``sphrun run`` agree;
 * a model without SPH parts: CONTROL_SPH has nothing to act on, as in LS-DYNA, which runs a pure
@@ -163,4 +163,7 @@ def _viscosity(b: Builder, has_sph: bool, kw: dict) -> None:
         if ext["XSPH"] > 0.0 and has_sph:
             b.note(f"XSPH (Monaghan 1989): particles move with v + {ext['XSPH']:g} sum_j m_j/rho_ij (v_j - v_i) "
                    "W_ij; momentum and energies use v")
-        kw.update(as_eps=ext["ASEPS"], as_n=ext["ASN"], xsph=ext["XSPH"])
+        kw.update(as_eps=ext["ASEPS"], as_n=ext["ASN"], xsph=ext["XSPH"], tl_update=ext["TLUPD"],
+                  tl_strain=ext["TLSTRN"])
+    hg = ext["HGTL"] if ext is not None and ext["HGTL"] is not None else forms.HG_DEFAULT
+    kw.update(tl_hg=hg)

@@ -66,6 +66,9 @@ class Control:
     as_eps: float = 0.0
     as_n: float = 4.0
     xsph: float = 0.0
+    tl_hg: float = 0.0  # FORM 7/8 hourglass-control coefficient (SPHRUN_CONTROL_SPH HGTL)
+    tl_update: int = 0  # FORM 7/8 reference update every N cycles (TLUPD; 0 off)
+    tl_strain: float = 0.0  # FORM 7/8 reference update when |F - I| exceeds it (TLSTRN; 0 off)
     # SPHRUN_CONTROL_GUARDS (docs/stops.md)
     er_min: float = 0.5
     er_max: float = 2.0

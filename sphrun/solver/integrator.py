@@ -73,8 +73,10 @@ class Integrator:
         self.bodies = []
         if len(model.particles):  # the formulation was resolved (or refused) once, by model.build
             from ..sph.body import SPHBody
+            from ..sph.tl_body import TLSPHBody
 
-            self.bodies.append(SPHBody(model, st, model.formulation))
+            cls = TLSPHBody if model.formulation.total_lagrangian else SPHBody
+            self.bodies.append(cls(model, st, model.formulation))
         if len(model.hexes):
             from ..fem.solid import FEMBody
 

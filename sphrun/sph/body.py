@@ -112,8 +112,12 @@ class SPHBody:
         self.deriv0 = c.deriv == 0
         self.ierod = c.ierod
         self.tssfac = c.tssfac
-        self.passes = PairPasses(self, form)
+        self.passes = self._pair_passes(form)
         self.notes: list[str] = [] if self.deriv0 else [_DERIV1_NOTE]
+
+    def _pair_passes(self, form: forms.FormSpec):
+        """The pair interactions of this body (the total-Lagrangian body has its own)."""
+        return PairPasses(self, form)
 
     # -- the body protocol (sphrun.solver.body) ---------------------------------------------------------
     @property
@@ -198,21 +202,29 @@ class SPHBody:
         steps.stress_power(n, st.s, st.p, L, w_old)
         steps.advance_density(n, inter, L, dt, st.rho)
         tm.mark("state")
-        for part, mat, props in self.props:
-            mat.update(props, dt, L, st.s, st.p, st.epsp, self.back, st.eps, st.yield_stress, self.failed,
-                       part.start, part.stop, st.rho, self.rho0, st.e, self.temp, self.damage)
+        self.material_update(dt, L)
         tm.mark("material")
         if not self.deriv0:  # DERIV 1 (before the clamp in advance_energy_and_h)
             trL = L[:, 0, 0] + L[:, 1, 1] + L[:, 2, 2]
             st.h[inter] += dt * st.h[inter] * np.cbrt(trL[inter]) / 3.0
         steps.advance_energy_and_h(n, inter, L, st.s, st.p, st.rho, self.heat, w_old, dt, self.deriv0, self.hmin,
                                    self.hmax, st.e, st.h)
-        # failure -> deactivation per CONTROL_SPH IEROD (0: particles stay active, deviator zeroed)
+        self.erode_failed()
+        tm.mark("state")
+
+    def material_update(self, dt: float, L: np.ndarray) -> None:
+        """σ^(n+1) (and the material's own state) of every part from the velocity gradient L."""
+        st = self.state
+        for part, mat, props in self.props:
+            mat.update(props, dt, L, st.s, st.p, st.epsp, self.back, st.eps, st.yield_stress, self.failed,
+                       part.start, part.stop, st.rho, self.rho0, st.e, self.temp, self.damage)
+
+    def erode_failed(self) -> None:
+        """Failure -> deactivation per CONTROL_SPH IEROD (0: particles stay active, deviator zeroed)."""
         if self.ierod in (1, 2, 3) and self.failed.any():
-            newly = self.failed & st.active
+            newly = self.failed & self.state.active
             if newly.any():
                 self.deactivate(newly)
-        tm.mark("state")
 
     def force_pass(self, t: float, dt: float) -> None:
         st = self.state

@@ -25,8 +25,10 @@ traversals of :mod:`sphrun.sph.formulation` never see the switches:
                  antisymmetric (linear momentum conserved). Guarded inverse: see
                  :data:`COND_MAX`, :data:`MIN_NEIGHBOURS`.
 
-FORM 4 ("tensor formulation") is refused with an explanation (:data:`REFUSED`); FORM 7/8 (total
-Lagrangian) belong to a later issue (:data:`LATER`); FORM 9, 10, 12, 13, 15, 16 are out of sphrun's
+FORM 7/8 (total Lagrangian, ``total_lagrangian``) run on the reference-configuration pairs of
+:mod:`sphrun.sph.total_lagrangian` (their own body, :mod:`sphrun.sph.tl_body`); ``symmetric_h`` there
+means the pair's mean h, ``renormalise`` the reference correction L0⁻¹ (FORM 8).
+FORM 4 ("tensor formulation") is refused with an explanation (:data:`REFUSED`); FORM 9, 10, 12, 13, 15, 16 are out of sphrun's
 scope (:data:`OUT_OF_SCOPE`). :func:`spec` is the one place that decides: the model builder calls it
 once and stores the result as ``Model.formulation`` (refusals become a ModelError at CONTROL_SPH FORM,
 exit code 2, so ``sphrun check`` and ``sphrun run`` agree). Everything here is plain Python: the
@@ -49,6 +51,9 @@ from dataclasses import dataclass
 COND_MAX = 1.0e3
 MIN_NEIGHBOURS = 4
 
+# Default hourglass-control coefficient of FORM 7/8 (SPHRUN_CONTROL_SPH HGTL; docs/formulations.md).
+HG_DEFAULT = 1.0
+
 
 @dataclass(frozen=True)
 class FormSpec:
@@ -61,6 +66,7 @@ class FormSpec:
     name: str  # LS-DYNA's name
     definition: str  # what sphrun computes, with its reference
     interpretation: bool  # True: LS-DYNA's algorithm is unpublished and this is sphrun's reading
+    total_lagrangian: bool = False  # FORM 7/8: reference-configuration pairs (sphrun.sph.total_lagrangian)
 
     def describe(self) -> str:
         tag = "sphrun's interpretation (LS-DYNA does not publish this algorithm): " if self.interpretation else ""
@@ -87,6 +93,15 @@ SPECS: dict[int, FormSpec] = {
                 "FORM 5 + " + _REN, True),
 }
 
+_TL = ("total Lagrangian (Bonet & Kulasegaram 2000; Vignjevic, Reveles & Campbell 2006): neighbours, h and kernel "
+       "gradients fixed in the reference configuration, F = I + sum_j V0_j (u_j - u_i) (x) grad0 W_ij, rho = rho0/J, "
+       "P = J sigma F^-T, momentum sum_j V0_i V0_j (P_i + P_j) grad0 W_ij, hourglass control after Ganzenmueller "
+       "(2015) (sph-theory section 4.2, docs/formulations.md)")
+SPECS[7] = FormSpec(7, True, False, False, "total Lagrangian formulation", _TL, False, True)
+SPECS[8] = FormSpec(8, True, False, True, "total Lagrangian formulation with renormalisation",
+                    _TL + " + the reference correction B_i = L0_i^-1 (computed once per reference configuration)",
+                    False, True)
+
 REFUSED = {
     4: ("FORM 4 (tensor formulation) is not supported: LS-DYNA does not publish its algorithm and the seed "
         "paper reports no FORM 4 result, so nothing could verify an implementation; the only literature "
@@ -95,7 +110,7 @@ REFUSED = {
         "(docs/formulations.md)"),
 }
 
-LATER = {7: "total Lagrangian formulation", 8: "total Lagrangian formulation with renormalisation"}
+LATER: dict[int, str] = {}
 OUT_OF_SCOPE = {9: "adaptive SPH (ASPH)", 10: "renormalised ASPH", 12: "moving-least-squares (MPP only)",
                 13: "implicit incompressible (MPP only)", 15: "enhanced fluid", 16: "enhanced fluid renormalised"}
 
@@ -122,12 +137,12 @@ def spec(form: int) -> FormSpec:
     if form in REFUSED:
         raise ValueError(REFUSED[form])
     if form in LATER:
-        raise ValueError(f"CONTROL_SPH FORM {form} ({LATER[form]}) is not implemented yet; FORM 0, 1, 2, 3, 5 "
-                         "and 6 run in this version")
+        raise ValueError(f"CONTROL_SPH FORM {form} ({LATER[form]}) is not implemented yet; {EXPECTED} run in "
+                         "this version")
     if form in OUT_OF_SCOPE:
-        raise ValueError(f"FORM {form} ({OUT_OF_SCOPE[form]}) is out of sphrun's scope; FORM 0, 1, 2, 3, 5 and 6 "
-                         "run in this version")
-    raise ValueError(f"CONTROL_SPH FORM {form} is not supported; FORM 0, 1, 2, 3, 5 and 6 run in this version")
+        raise ValueError(f"FORM {form} ({OUT_OF_SCOPE[form]}) is out of sphrun's scope; {EXPECTED} run in this "
+                         "version")
+    raise ValueError(f"CONTROL_SPH FORM {form} is not supported; {EXPECTED} run in this version")
 
 
 def kernel_conflict(form: int, sphkern: int) -> str | None:

@@ -166,6 +166,8 @@ def _registered() -> dict:
     """Every (FORM, artificial stress, cubic) combination the solver can ask for."""
     out = {}
     for spec in forms.SPECS.values():
+        if spec.total_lagrangian:  # reference-configuration pairs (sph.total_lagrangian), not these traversals
+            continue
         for as_on in (False, True):
             for cubic in (False, True):
                 if as_on and cubic:

@@ -114,7 +114,7 @@ def test_gruneisen_lcid_is_ignorable_with_lenient_and_what_runs_is_what_check_sa
 
 
 # --- FORM -----------------------------------------------------------------------------------------------
-@pytest.mark.parametrize("form", [4, 7, 8])
+@pytest.mark.parametrize("form", [4, 9])
 @pytest.mark.parametrize("command", ["check", "run"])
 def test_unimplemented_form_refused_by_check_and_run(form, command, tmp_path):
     deck = tmp_path / "form.yaml"
@@ -124,14 +124,11 @@ def test_unimplemented_form_refused_by_check_and_run(form, command, tmp_path):
     assert r.returncode == 2, r.stderr
     assert "Traceback" not in r.stderr + r.stdout
     assert "*CONTROL_SPH" in r.stderr and "field FORM" in r.stderr and f"FORM {form}" in r.stderr
-    assert "FORM 0, 1, 2, 3, 5 or 6" in r.stderr  # what would be accepted
-    if form in (7, 8):
-        assert "not implemented yet" in r.stderr
-    else:
-        assert "not supported" in r.stderr
+    assert "FORM 0, 1, 2, 3, 5, 6, 7 or 8" in r.stderr  # what would be accepted
+    assert {4: "not supported", 9: "out of sphrun's scope"}[form] in r.stderr
 
 
-@pytest.mark.parametrize("form", [4, 7, 9])
+@pytest.mark.parametrize("form", [4, 9])
 def test_form_refusal_is_not_lenient(form):
     text = sph_deck(GRUNEISEN_V0 % "1.0", f"CONTROL_SPH: {{FORM: {form}}}")
     with pytest.raises(ModelError) as e:
@@ -149,7 +146,7 @@ def test_formulation_is_resolved_once_on_the_model():
     assert model.formulation.form == 0 and not model.formulation.renormalise
 
 
-@pytest.mark.parametrize("form", [4, 7, 8])
+@pytest.mark.parametrize("form", [4, 9, 10])
 def test_form_has_no_effect_without_sph_parts(form, tmp_path):
     """A pure-FEM deck runs in LS-DYNA whatever CONTROL_SPH says; sphrun accepts it too, notes that FORM has
     no effect, and the model has no formulation."""

@@ -55,7 +55,7 @@ def test_spec_is_three_switches():
     assert [(f, forms.spec(f).symmetric_h, forms.spec(f).fluid, forms.spec(f).renormalise) for f in RUNNING] == [
         (0, False, False, False), (1, False, False, True), (2, True, False, False), (3, True, False, True),
         (5, True, True, False), (6, True, True, True)]
-    for f in (4, 7, 8, 9):
+    for f in (4, 9, 11):
         with pytest.raises(ValueError):
             forms.spec(f)
     assert forms.spec(5).interpretation and forms.spec(6).interpretation and not forms.spec(1).interpretation

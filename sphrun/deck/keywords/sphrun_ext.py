@@ -46,8 +46,13 @@ REGISTRY.add(Keyword("SPHRUN_CONTROL_SPH", (card(
     F("ASEPS", 0.0, "Monaghan/Gray artificial-stress epsilon (0 = off)", ge=0.0),
     F("ASN", 4.0, "artificial-stress exponent n", gt=0.0),
     F("XSPH", 0.0, "XSPH velocity-smoothing epsilon (0 = off)", ge=0.0),
+    F("HGTL", None, "FORM 7/8 hourglass-control coefficient (Ganzenmueller 2015); blank = the default of "
+      "docs/formulations.md, 0 = off", ge=0.0),
+    I("TLUPD", 0, "FORM 7/8: update the reference configuration every TLUPD cycles (0 = off)", ge=0),
+    F("TLSTRN", 0.0, "FORM 7/8: update the reference configuration when some particle's |F - I| exceeds TLSTRN "
+      "(0 = off)", ge=0.0),
     label="card 1"),), "sphrun's SPH options beyond *CONTROL_SPH: artificial viscosity overrides, "
-    "artificial stress, XSPH.", G))
+    "artificial stress, XSPH, the total-Lagrangian hourglass control and reference update.", G))
 
 REGISTRY.add(Keyword("SPHRUN_CONTROL_GUARDS", (card(
     F("ERMIN", 0.5, "stop (energy) when the energy ratio falls below ERMIN (0 = no lower bound)", ge=0.0),

@@ -1,0 +1,184 @@
+"""Total-Lagrangian SPH (CONTROL_SPH FORM 7 and 8): patch tests, objectivity, conservation, the solver path.
+
+Independent answers: the affine field's exact gradient; the interior lattice moment M_xx = 0.98169 of
+the cubic spline at h = 1.2 pitch (sph-theory §2.3, direct summation); zero interior force of a uniform
+stress by lattice symmetry; Newton's third law pair by pair; the Cayley property of the mid-point
+velocity gradient under a rigid rotation (L = Ḟ F_½⁻¹ is skew, so no stress).
+"""
+
+from __future__ import annotations
+
+import math
+from pathlib import Path
+
+import numpy as np
+import pytest
+
+from sphrun import api
+from sphrun.post import metrics
+from sphrun.solver.integrator import Integrator
+from sphrun.sph import forms
+from sphrun.sph.tl_body import TLSPHBody
+
+DECKS = Path(__file__).resolve().parents[2] / "decks"
+
+BLOCK = """\
+TITLE: TL block
+CONTROL_TERMINATION: {{ENDTIM: 1.0e-6}}
+CONTROL_SPH: {{FORM: {form}}}
+SECTION_SPH: {{SECID: 1, CSLH: 1.2}}
+MAT_ELASTIC: {{MID: 1, RO: 7.87e-9, E: 2.0e5, PR: 0.3}}
+PART: {{HEADING: block, PID: 1, SECID: 1, MID: 1}}
+DEFINE_SPH_MESH_BOX: {{XMIN: 0.0, YMIN: 0.0, ZMIN: 0.0, XLEN: {L}, YLEN: {L}, ZLEN: {L}, IPID: 1, NX: {n}, NY: {n},
+                      NZ: {n}}}
+"""
+
+
+def _body(tmp_path, form, n=9, extra=""):
+    deck = tmp_path / f"block{form}.yaml"
+    deck.write_text(BLOCK.format(form=form, L=float(n), n=n) + extra)
+    model = api.build(deck)[1]
+    run = Integrator(model)
+    run.start()
+    body = run.sph
+    assert isinstance(body, TLSPHBody)
+    return run, body
+
+
+def _interior(X, lo, hi, margin):
+    return np.all((X > lo + margin) & (X < hi - margin), axis=1)
+
+
+A = np.array([[0.012, -0.004, 0.003], [0.007, -0.009, 0.002], [-0.005, 0.006, 0.011]])
+
+
+def test_form_7_and_8_are_total_lagrangian_specs():
+    for f in (7, 8):
+        s = forms.spec(f)
+        assert s.total_lagrangian and s.renormalise == (f == 8)
+    assert not any(forms.spec(f).total_lagrangian for f in (0, 1, 2, 3, 5, 6))
+
+
+def test_form_8_patch_test_affine_displacement_gives_F_exactly(tmp_path):
+    run, b = _body(tmp_path, 8)
+    X = b.passes.X.copy()
+    inter = b.interacting(0.0)
+    b.state.x[:] = X + X @ A.T
+    b.vh[:] = X @ (2.0 * A).T
+    b.passes.deformation(inter)
+    F = b.passes.F[:b.n]
+    assert np.abs(F - (np.eye(3) + A)).max() < 1e-13  # every particle: interior, faces, edges, corners
+    assert np.abs(b.passes.Fd[:b.n] - 2.0 * A).max() < 1e-12
+
+
+def test_form_7_patch_test_interior_is_A_times_the_lattice_moment(tmp_path):
+    run, b = _body(tmp_path, 7)
+    X = b.passes.X.copy()
+    inter = b.interacting(0.0)
+    b.state.x[:] = X + X @ A.T
+    b.passes.deformation(inter)
+    F = b.passes.F[:b.n]
+    inner = _interior(X, 0.0, 9.0, 2.5)  # more than one support (2.4 pitch) from every face
+    assert inner.sum() >= 27
+    # sph-theory §2.3: interior M = 0.98169 I (cubic, h = 1.2 pitch), by direct summation
+    err = np.abs(F[inner] - (np.eye(3) + 0.98169 * A)).max()
+    assert err < 2e-7, err
+    # at a free surface the uncorrected sum misses neighbours: F - I is far from A there
+    assert np.abs(F[~inner] - (np.eye(3) + A)).max() > 1e-3
+
+
+@pytest.mark.parametrize("form", [7, 8])
+def test_uniform_stress_gives_zero_interior_force(tmp_path, form):
+    n = 13  # FORM 8: the particle's neighbours must be interior too (B_j = B_i): two supports from a face
+    run, b = _body(tmp_path, form, n=n)
+    st = b.state
+    st.s[:] = np.array([[10.0, 3.0, -2.0], [3.0, -4.0, 1.0], [-2.0, 1.0, -6.0]])
+    st.p[:] = 25.0
+    inter = b.interacting(0.0)
+    b.passes.deformation(inter)
+    b.force_pass(0.0, 0.0)
+    X = b.passes.X
+    inner = _interior(X, 0.0, float(n), 4.9)
+    assert inner.sum() == 27
+    a = st.a
+    scale = np.abs(a[~inner]).max()
+    assert scale > 0
+    assert np.abs(a[inner]).max() < 1e-12 * scale
+
+
+@pytest.mark.parametrize("form", [7, 8])
+def test_pair_forces_conserve_linear_momentum_to_round_off(tmp_path, form):
+    run, b = _body(tmp_path, form)
+    rng = np.random.default_rng(3)
+    st = b.state
+    X = b.passes.X
+    st.x[:] = X + rng.uniform(-0.05, 0.05, X.shape)  # non-affine: the hourglass term acts
+    b.vh[:] = rng.uniform(-1e3, 1e3, X.shape)
+    s = rng.uniform(-50, 50, (b.n, 3, 3))
+    st.s[:] = 0.5 * (s + s.transpose(0, 2, 1))
+    st.p[:] = rng.uniform(-20, 20, b.n)
+    inter = b.interacting(0.0)
+    b.passes.deformation(inter)
+    b.force_pass(0.0, 0.0)
+    f = b.mass[:, None] * st.a
+    assert np.abs(b.passes.fhg).max() > 0  # the hourglass control is part of the balance
+    assert np.abs(f.sum(axis=0)).max() < 1e-12 * np.abs(f).sum(axis=0).max()
+
+
+def test_form_8_rigid_rotation_by_90_degrees_produces_no_stress(tmp_path):
+    run, b = _body(tmp_path, 8, n=6)
+    st = b.state
+    X = b.passes.X.copy()
+    c = X.mean(axis=0)
+    omega = 1.0e4  # rad/s
+    steps = 1571
+    dt = 0.5 * math.pi / (omega * steps)  # about 1e-7 s, omega dt = 1e-3
+
+    def R(t):
+        a = omega * t
+        return np.array([[math.cos(a), -math.sin(a), 0.0], [math.sin(a), math.cos(a), 0.0], [0.0, 0.0, 1.0]])
+
+    x_old = X.copy()
+    for k in range(1, steps + 1):
+        x_new = c + (X - c) @ R(k * dt).T
+        b.vh[:] = (x_new - x_old) / dt  # the leapfrog's drift velocity of this step
+        st.x[:] = x_new
+        b.rate_pass(k * dt, dt)
+        x_old = x_new
+    F = b.passes.F[:b.n]
+    assert np.abs(F - R(steps * dt)).max() < 1e-10  # F is the rotation
+    E = 2.0e5
+    # stated tolerance: |sigma| <= 1e-6 (omega dt) E; measured about 1e-10 E (round-off of the skew L)
+    sig = np.abs(st.s).max() + np.abs(st.p).max()
+    assert sig < 1e-6 * omega * dt * E, sig
+    assert np.allclose(st.rho, b.rho0, rtol=1e-12)
+
+
+@pytest.mark.parametrize("form", [7, 8])
+def test_short_elastic_bar_runs_with_symmetry_planes_and_the_wall(tmp_path, form):
+    out = tmp_path / f"eb{form}"
+    res = api.run(DECKS / "elastic_bar.yaml", out, [f"CONTROL_SPH.FORM={form}", "CONTROL_TERMINATION.ENDTIM=3e-6"],
+                  fields=False, overwrite=True)
+    assert res.stop_reason == "endtim"
+    b = res.state
+    # the wave runs into the bar at c: the head has stopped, the tail still flies at 1 m/s
+    h = metrics.history(out, "head")
+    t = metrics.history(out, "tail")
+    assert abs(h["x-vel"][-1]) < 0.1 * 1000.0
+    assert abs(t["x-vel"][-1] + 1000.0) < 1.0
+    e = metrics.energy(out)
+    assert abs(e["ratio_max"] - 1) < 0.01 and abs(e["ratio_min"] - 1) < 0.01
+    assert np.isfinite(b.x).all()
+
+
+def test_check_reports_the_total_lagrangian_form(tmp_path):
+    deck = tmp_path / "b.yaml"
+    deck.write_text(BLOCK.format(form=8, L=6.0, n=6))
+    rep = api.check(deck)
+    assert rep["form"] == 8
+    assert "total Lagrangian" in rep["form_name"]
+    # 6^3 lattice, cubic spline, h = 1.2 pitch: 56 neighbours inside (sph-theory §2.3), fewer at faces/corners
+    rn = rep["reference_neighbours"]
+    assert rn["max"] == 56 and rn["min"] < 56
+    deck.write_text(BLOCK.format(form=0, L=6.0, n=6))
+    assert api.check(deck)["reference_neighbours"] is None
