@@ -14,7 +14,8 @@ instead of the updated-Lagrangian traversals. The cycle is the same leapfrog; wh
 
 Reference update (``*SPHRUN_CONTROL_SPH`` TLUPD cycles, or TLSTRN: when some particle's
 ‖F − I‖ (Frobenius) exceeds it; both off by default): the current state becomes the reference —
-X = x, ρ_ref = ρ, V0 = m/ρ, h_ref = h_ref·J^(1/3) clamped to [HMIN, HMAX]·h0, new neighbours,
+X = x, ρ_ref ← ρ_ref/J and h_ref ← h_ref·J^(1/3) (J = det F of x against the old reference; h clamped
+to [HMIN, HMAX]·h0), V0 = m/ρ_ref, new neighbours,
 ghosts and corrections; the stress is kept (it is the Cauchy stress of the current state), F = I.
 """
 
@@ -101,10 +102,13 @@ class ReferencePairs:
         b = self.body
         st = b.state
         n = b.n
-        if self.builds:  # an update: h follows the volume change, within the section's bounds
-            self.h_ref = np.clip(self.h_ref * np.cbrt(np.where(self.J > 0, self.J, 1.0)), b.hmin, b.hmax)
+        if self.builds:  # an update: the volume change of the current positions against the old reference
+            self.deformation(inter)
+            J = np.linalg.det(self.F[:n])
+            J = np.where(J > 0, J, 1.0)
+            self.rho_ref = self.rho_ref / J
+            self.h_ref = np.clip(self.h_ref * np.cbrt(J), b.hmin, b.hmax)  # within the section's bounds
         self.X = st.x.copy()
-        self.rho_ref = st.rho.copy()
         self.V0 = np.where(self.rho_ref > 0, b.mass / np.where(self.rho_ref > 0, self.rho_ref, 1.0), 0.0)
         reach = self.kappa * self.h_ref
         if self.ghost_source is not None:

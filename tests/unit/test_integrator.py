@@ -30,7 +30,8 @@ def _same(a, b):
 
 
 @pytest.mark.parametrize("deck,sets", [("taylor_bar.yaml", ["CONTROL_SPH.FORM=1"]), ("taylor_bar_fem.yaml", []),
-                                       ("elastic_bar.yaml", [])])
+                                       ("elastic_bar.yaml", []), ("taylor_bar.yaml", ["CONTROL_SPH.FORM=8"]),
+                                       ("elastic_bar.yaml", ["CONTROL_SPH.FORM=7", "SPHRUN_CONTROL_SPH.TLUPD=20"])])
 def test_a_restored_run_continues_bitwise(deck, sets):
     """Save at cycle 25, restore into a fresh integrator of the same model, run on: the state at
     cycle 50 equals that of the uninterrupted run bit for bit (lists, skin cache, B, heating, sound

@@ -145,3 +145,18 @@ def test_artificial_stress_only_delays_pairing_at_twice_the_tension(run_dir):
     assert at(plain, 12e-6)["nn_p01"] < 0.9
     assert at(remedied, 16e-6)["nn_p01"] > 0.95 and at(remedied, 16e-6)["nn_cov"] < 0.01
     assert at(remedied, 30e-6)["nn_p01"] < 0.9
+
+
+@pytest.mark.parametrize("form", [7, 8])
+def test_total_lagrangian_forms_stay_regular_in_tension_without_artificial_stress(run_dir, form):
+    """Issue 14: at the rate where FORM 0 pairs, FORM 7/8 (kernel fixed in the reference configuration, no
+    Swegle instability) stay regular with no artificial stress: 1 % quantile of r >= 0.97 throughout."""
+    states = _states(run_dir(rate=RATE, form=form))
+    assert states[-1][0] == pytest.approx(3.0e-5)
+    t8, m8 = min(states, key=lambda s: abs(s[0] - 8.0e-6))
+    assert _pressure_behind(m8, LEN - C_P * t8 - 5.0) == pytest.approx(-K * RATE * t8, rel=0.03)  # same tension
+    for t, m in states:
+        c = metrics.mesh_clumping(m)
+        assert c["nn_p01"] >= 0.97 and c["nn_cov"] < 0.01, (t, c)
+    e = metrics.glstat(run_dir(rate=RATE, form=form))["total energy / initial energy"][-1]
+    assert abs(e - 1.0) < 0.01

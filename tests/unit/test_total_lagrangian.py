@@ -182,3 +182,31 @@ def test_check_reports_the_total_lagrangian_form(tmp_path):
     assert rn["max"] == 56 and rn["min"] < 56
     deck.write_text(BLOCK.format(form=0, L=6.0, n=6))
     assert api.check(deck)["reference_neighbours"] is None
+
+
+def test_reference_update_composes_the_deformation(tmp_path):
+    """TLUPD = 2: the second rate pass makes x the new reference. With affine motions the new reference is
+    an affine image of the lattice, so FORM 8 still gives F of the later motion exactly, and the density
+    is rho0 over the product of the determinants (volume is carried across the update)."""
+    run, b = _body(tmp_path, 8, extra="SPHRUN_CONTROL_SPH: {TLUPD: 2}\n")
+    st = b.state
+    I = np.eye(3)
+    A1, A2, A3 = 0.5 * A, -0.3 * A.T, 0.4 * A @ A + 0.002 * I
+    X = b.passes.X.copy()
+    dt = 1e-8
+    x1 = X @ (I + A1).T
+    x2 = x1 @ (I + A2).T
+    x3 = x2 @ (I + A3).T
+    h0 = b.passes.h_ref.copy()
+    for k, (xa, xb) in enumerate(((X, x1), (x1, x2), (x2, x3)), start=1):
+        b.vh[:] = (xb - xa) / dt
+        st.x[:] = xb
+        b.rate_pass(k * dt, dt)
+        assert b.passes.builds == (1 if k == 1 else 2)
+    assert np.array_equal(b.passes.X, x2)
+    assert np.abs(b.passes.F[:b.n] - (I + A3)).max() < 1e-12
+    J = np.linalg.det(I + A1) * np.linalg.det(I + A2) * np.linalg.det(I + A3)
+    assert np.allclose(st.rho, b.rho0 / J, rtol=1e-12, atol=0)
+    J12 = np.linalg.det(I + A1) * np.linalg.det(I + A2)
+    assert np.allclose(b.passes.h_ref, h0 * np.cbrt(J12), rtol=1e-12)
+    assert np.allclose(b.passes.V0, b.mass / (b.rho0 / J12), rtol=1e-12)

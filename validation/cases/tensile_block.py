@@ -62,7 +62,7 @@ def lattice(n, dp: float, perturb: float, seed: int) -> np.ndarray:
 
 def deck_yaml(mode: str = "uniaxial", n=None, dp: float = 1.0, rate: float | None = None,
               endtim: float | None = None, perturb: float = 1.0e-3, seed: int = 1995,
-              aseps: float = 0.0, asn: float = 4.0, states: int = 15) -> str:
+              aseps: float = 0.0, asn: float = 4.0, states: int = 15, form: int = 0) -> str:
     """The deck as YAML text (sphrun's YAML deck shape); :func:`write_deck` converts it to ``.k``."""
     if mode not in MODES:
         raise ValueError(f"mode {mode!r}: expected one of {', '.join(MODES)}")
@@ -81,10 +81,11 @@ def deck_yaml(mode: str = "uniaxial", n=None, dp: float = 1.0, rate: float | Non
                    [0.0, 0.0, 0.0, 0.0, 0.0, 1.0], [0.0, 0.0, L[2], 0.0, 0.0, L[2] - 1.0]]
     kind = "tension" if rate > 0 else "compression" if rate < 0 else "at rest"
     lines = [
-        f"TITLE: tensile instability, {mode} {kind}, rate {rate:g}/s, {len(x)} particles, ASEPS {aseps:g}",
+        f"TITLE: tensile instability, {mode} {kind}, rate {rate:g}/s, {len(x)} particles, ASEPS {aseps:g}"
+        + (f", FORM {form}" if form else ""),
         f"CONTROL_TERMINATION: {{ENDTIM: {endtim!r}}}",
         "CONTROL_TIMESTEP: {TSSFAC: 0.9}",
-        "CONTROL_SPH: {NCBS: 1, FORM: 0}",
+        f"CONTROL_SPH: {{NCBS: 1, FORM: {form}}}",
         f"SPHRUN_CONTROL_SPH: {{ASEPS: {aseps!r}, ASN: {asn!r}}}",
         "SECTION_SPH: {SECID: 1, CSLH: 1.2, SPHKERN: 0}",
         f"MAT_ELASTIC_TITLE: {{TITLE: steel (elastic), MID: 1, RO: {RHO!r}, E: {E!r}, PR: {PR!r}}}",
@@ -127,9 +128,10 @@ def main(argv=None) -> int:
     ap.add_argument("--aseps", type=float, default=0.0, help="artificial-stress epsilon (0 = off)")
     ap.add_argument("--asn", type=float, default=4.0, help="artificial-stress exponent n")
     ap.add_argument("--states", type=int, default=15, help="field states (d3plot) over the run")
+    ap.add_argument("--form", type=int, default=0, help="CONTROL_SPH FORM (0: the Swegle case; 7, 8 total Lagrangian)")
     a = ap.parse_args(argv)
     p = write_deck(a.out, mode=a.mode, n=a.n, dp=a.dp, rate=a.rate, endtim=a.endtim, perturb=a.perturb,
-                   seed=a.seed, aseps=a.aseps, asn=a.asn, states=a.states)
+                   seed=a.seed, aseps=a.aseps, asn=a.asn, states=a.states, form=a.form)
     print(p)
     return 0
 
