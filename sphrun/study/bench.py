@@ -1,8 +1,8 @@
 """``sphrun bench``: throughput and scaling of the SPH solver, printed as JSON (never asserted).
 
 Cases: the seed paper's Taylor bar (decks/taylor_bar.yaml: 4000 particles at 1 mm) and the same
-physics at pitch 0.5 mm (32 000 particles) and 0.25 mm (256 000), each run for a fixed number of
-cycles from the impact (all FORM 0 physics on: neighbour search with skin, force and rate passes,
+physics at pitch 0.5 mm (32 000 particles) and 0.25 mm (256 000), and the paper case with FORM 7
+(total Lagrangian: reference pairs, no search), each run for a fixed number of cycles from the impact (all FORM 0 physics on: neighbour search with skin, force and rate passes,
 MAT_003 with rate effects, rigid wall, viscosity). ``--quick`` runs the paper case for a few
 cycles only (a smoke run).
 
@@ -34,6 +34,7 @@ CASES = {
     "taylor_bar_4k": [],
     "taylor_bar_32k": ["SPHRUN_SPH_CYLINDER.PITCH=0.5"],
     "taylor_bar_256k": ["SPHRUN_SPH_CYLINDER.PITCH=0.25"],
+    "taylor_bar_4k_form7": ["CONTROL_SPH.FORM=7"],  # total Lagrangian: no search, stored pair gradients
 }
 
 _FIRST_CYCLE = """
@@ -177,7 +178,8 @@ def machine() -> dict:
 
 def bench(quick: bool = False, cases: list[str] | None = None) -> list[dict]:
     names = cases or (["taylor_bar_4k"] if quick else list(CASES))
-    cycles = {"taylor_bar_4k": 20 if quick else 400, "taylor_bar_32k": 200, "taylor_bar_256k": 100}
+    cycles = {"taylor_bar_4k": 20 if quick else 400, "taylor_bar_32k": 200, "taylor_bar_256k": 100,
+              "taylor_bar_4k_form7": 400}
     cold, warm = compile_and_startup()
     out = []
     for name in names:

@@ -17,7 +17,8 @@ def test_every_committed_case_loads():
         for spec in case["runs"].values():
             path = spec["generate"][0] if "generate" in spec else spec["deck"]
             assert (ROOT / path).exists(), path
-        assert case.get("reference") in case["runs"] or "reference_values" in case
+        ref = case.get("reference")
+        assert ref in case["runs"] or "reference_values" in case or (V.REFS / f"{ref}.json").is_file(), n
 
 
 def test_case_run_table_verdicts_report(tmp_path):
@@ -39,6 +40,12 @@ def test_case_run_table_verdicts_report(tmp_path):
     assert any("peak_wall_force" in s and "FAIL" in s for s in v)
     text = V.report([case], [tab], [dirs], path=tmp_path / "report.md")
     assert "## tiny elastic bar" in text and "Er. [%]" in text and (tmp_path / "report.md").exists()
+    # a command that runs another case only keeps this case's section as it was, in the cases' order
+    other = dict(case, name="other", title="another case")
+    text2 = V.report([other], [tab], [dirs], path=tmp_path / "report.md", order=[other, case])
+    kept = V._sections(text)["tiny elastic bar"]
+    assert V._sections(text2)["tiny elastic bar"] == kept
+    assert text2.index("## another case") < text2.index("## tiny elastic bar")
 
 
 def test_generated_deck_of_a_case(tmp_path):
