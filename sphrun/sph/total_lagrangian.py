@@ -14,8 +14,8 @@ No neighbour search and no kernel evaluation happen per cycle. With g_ij = ∇_{
   ρ = ρ_ref / det F; first Piola–Kirchhoff P = J σ F⁻ᵀ;
 * momentum, pair-antisymmetric (linear momentum to round-off):
   m_i dv_i/dt = Σ_j V0_i V0_j (P_i B_i + P_j B_j) g_ij  (g̃_ji = −B_j g_ij);
-* artificial viscosity (Monaghan, the UL forms' α, β) on the current separation x_ij with the stored
-  factor W0'(r0)/r0, its heating split between the pair;
+* artificial viscosity (Monaghan, the UL forms' term and α, β: :func:`sphrun.sph.terms.artificial_viscosity`)
+  on the current separation x_ij with the stored factor W0'(r0)/r0, its heating split between the pair;
 * hourglass (zero-energy mode) control after Ganzenmüller (2015): the pair's error vector
   γ_ij = ½(F_i + F_j) X_ij − x_ij (X_ij = X_j − X_i, x_ij = x_j − x_i) projected on the current pair
   direction, δ_ij = γ_ij · x_ij / |x_ij|, gives the penalty force on i
@@ -34,6 +34,7 @@ import numpy as np
 from numba import njit, prange
 
 from ..kernels import dw, w
+from .terms import artificial_viscosity
 
 
 @njit(cache=True, parallel=True)
@@ -168,11 +169,7 @@ def rates(n_real, inter, F, Fd, dt, rho_ref, L, rho, J):
                 for c in range(3):
                     acc += Fd[i, a, c] * Fi[c, b]
                 L[i, a, b] = acc
-        Ft = np.empty((3, 3))
-        for a in range(3):
-            for b in range(3):
-                Ft[a, b] = F[i, a, b]
-        det = _inv3(Ft, Fi)
+        det = _inv3(F[i], Fi)
         J[i] = det
         if det > 0.0:
             rho[i] = rho_ref[i] / det
@@ -188,11 +185,7 @@ def piola_b(n_real, inter, F, s, p, B, Q):
         if not inter[i]:
             continue
         Fi = np.empty((3, 3))
-        Fa = np.empty((3, 3))
-        for a in range(3):
-            for b in range(3):
-                Fa[a, b] = F[i, a, b]
-        det = _inv3(Fa, Fi)
+        det = _inv3(F[i], Fi)
         P = np.empty((3, 3))
         for a in range(3):
             for b in range(3):
@@ -242,18 +235,15 @@ def forces(n_real, off, nb, X, x, v, V0, m, dwr, w0, Q, F, E, rho, c, h, inter, 
                 if r2 == 0.0:
                     continue
                 r = np.sqrt(r2)
-                # artificial viscosity (Monaghan), x_i - x_j = -d, v_i - v_j
-                vr = min(-((v[i, 0] - v[j, 0]) * d0 + (v[i, 1] - v[j, 1]) * d1 + (v[i, 2] - v[j, 2]) * d2), 0.0)
-                if vr < 0.0:
-                    hb = 0.5 * (h[i] + h[j])
-                    mu = hb * vr / (r2 + 0.01 * hb * hb)
-                    pg = (-av_alpha * 0.5 * (c[i] + c[j]) * mu + av_beta * mu * mu) / (0.5 * (rho[i] + rho[j])) \
-                        * dwr[k]
-                    mm = m[i] * m[j]
-                    a0 += mm * pg * d0  # -m_i m_j pg (x_i - x_j)
-                    a1 += mm * pg * d1
-                    a2 += mm * pg * d2
-                    q += 0.5 * m[j] * pg * vr
+                # artificial viscosity: the UL forms' term on x_i - x_j = -d and v_i - v_j, the stored factor
+                u0, u1, u2, pg, vr = artificial_viscosity(-d0, -d1, -d2, r2, v[i, 0] - v[j, 0], v[i, 1] - v[j, 1],
+                                                          v[i, 2] - v[j, 2], h[i], h[j], c[i], c[j], rho[i],
+                                                          rho[j], dwr[k], dwr[k], av_alpha, av_beta)
+                mm = m[i] * m[j]
+                a0 += mm * u0
+                a1 += mm * u1
+                a2 += mm * u2
+                q += 0.5 * m[j] * pg * vr  # the UL forms' heating, 0.5 pg vr per unit m_j
                 # hourglass control (Ganzenmüller 2015)
                 if hg > 0.0:
                     e0 = 0.5 * ((F[i, 0, 0] + F[j, 0, 0]) * X0 + (F[i, 0, 1] + F[j, 0, 1]) * X1
