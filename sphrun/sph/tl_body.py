@@ -134,24 +134,27 @@ class ReferencePairs:
         V0e = self.ext(self.V0)
         B = np.zeros((n, 3, 3))
         B[:] = np.eye(3)
-        if self.form.renormalise:
-            M6 = np.zeros((n, 6))
-            nc = np.zeros(n, dtype=np.int64)
-            tl.moments(n, Xe, V0e, off, self.lists.nb, self.lists.dwr, M6, nc)
-            status = np.zeros(n, dtype=np.int64)
-            pairs.inverse_moments(n, M6, nc, forms.MIN_NEIGHBOURS, forms.COND_MAX, B, status)
-            nf = int(np.count_nonzero(status[inter]))
-            rs = self.renorm_stats
-            rs["passes"] += 1
-            rs["fallbacks"] += nf
-            rs["max_fallbacks"] = max(rs["max_fallbacks"], nf)
-        self.B = B
+        # L0^-1 for both forms: FORM 8 corrects its gradients with it, the hourglass error of FORM 7 uses it
+        # to correct F (its uncorrected F misses neighbours at a free surface, which is no hourglass mode)
+        M6 = np.zeros((n, 6))
+        nc = np.zeros(n, dtype=np.int64)
+        tl.moments(n, Xe, V0e, off, self.lists.nb, self.lists.dwr, M6, nc)
+        status = np.zeros(n, dtype=np.int64)
+        pairs.inverse_moments(n, M6, nc, forms.MIN_NEIGHBOURS, forms.COND_MAX, B, status)
+        nf = int(np.count_nonzero(status[inter]))
+        rs = self.renorm_stats
+        rs["passes"] += 1
+        rs["fallbacks"] += nf
+        rs["max_fallbacks"] = max(rs["max_fallbacks"], nf)
+        self.B = B if self.form.renormalise else np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+        self.Bc = B  # the correction of F in the hourglass error
         g = len(src)
         self._Xe, self._V0e, self._me = Xe, V0e, self.ext(b.mass)
         self._Ee, self._he = self.ext(self.E), self.ext(self.h_ref)
         self.F = np.zeros((n + g, 3, 3))
         self.F[:] = np.eye(3)
         self.Fd = np.zeros((n + g, 3, 3))
+        self.Fc = self.F.copy()  # FORM 7: the corrected F of the hourglass error (FORM 8 uses F)
         self.Q = np.zeros((n + g, 3, 3))
         self.J = np.ones(n)
         self._x = np.zeros((n + g, 3))
@@ -207,10 +210,15 @@ class ReferencePairs:
         x, v = self._positions()
         self._ghost_rows(x, v, self.F)
         self._ghost_rows(x, v, self.Q)
+        Fc = self.F
+        if not self.form.renormalise:  # FORM 7: Fc = I + (F - I) L0^-1
+            Fc = self.Fc
+            tl.corrected_F(n, self.F, self.Bc, Fc)
+            self._ghost_rows(x, v, Fc)
         lst = self.lists
         self.fhg_old, self.fhg = self.fhg, self.fhg_old
         a_alpha, a_beta = self.av
-        tl.forces(n, lst.off, lst.nb, self._Xe, x, v, self._V0e, self._me, lst.dwr, lst.w0, self.Q, self.F, self._Ee,
+        tl.forces(n, lst.off, lst.nb, self._Xe, x, v, self._V0e, self._me, lst.dwr, lst.w0, self.Q, Fc, self._Ee,
                   self.ext(st.rho), self.ext(b.c), self._he, self.ext(inter), a_alpha, a_beta, self.hg, acc, heat,
                   self.fhg)
 
@@ -226,7 +234,7 @@ class ReferencePairs:
     def save(self) -> dict:
         import copy
 
-        keep = ("X", "h_ref", "rho_ref", "V0", "B", "F", "Fd", "Q", "J", "ratio", "fhg", "fhg_old", "_x",
+        keep = ("X", "h_ref", "rho_ref", "V0", "B", "Bc", "F", "Fc", "Fd", "Q", "J", "ratio", "fhg", "fhg_old", "_x",
                 "_v", "ghost_src", "ghost_M", "ghost_b", "_Xe", "_V0e", "_me", "_Ee", "_he")
         out = {k: getattr(self, k).copy() for k in keep if hasattr(self, k)}
         out.update(lists=copy.deepcopy(self.lists), builds=self.builds, since=self.since_update,

@@ -16,8 +16,9 @@ No neighbour search and no kernel evaluation happen per cycle. With g_ij = ∇_{
   m_i dv_i/dt = Σ_j V0_i V0_j (P_i B_i + P_j B_j) g_ij  (g̃_ji = −B_j g_ij);
 * artificial viscosity (Monaghan, the UL forms' term and α, β: :func:`sphrun.sph.terms.artificial_viscosity`)
   on the current separation x_ij with the stored factor W0'(r0)/r0, its heating split between the pair;
-* hourglass (zero-energy mode) control after Ganzenmüller (2015): the pair's error vector
-  γ_ij = ½(F_i + F_j) X_ij − x_ij (X_ij = X_j − X_i, x_ij = x_j − x_i) projected on the current pair
+* hourglass (zero-energy mode) control after Ganzenmüller (2015): with the corrected F (FORM 8's own;
+  for FORM 7 F_c = I + (F − I) L0⁻¹, so that the free-surface deficit of its F is not taken for an
+  hourglass mode) the pair's error vector γ_ij = ½(F_i + F_j) X_ij − x_ij (X_ij = X_j − X_i, x_ij = x_j − x_i) projected on the current pair
   direction, δ_ij = γ_ij · x_ij / |x_ij|, gives the penalty force on i
   f_i = −C_HG Ē_ij V0_i V0_j W0_ij δ_ij / r0² · x_ij / |x_ij| (and −f_i on j), Ē the pair's mean
   Young's modulus; C_HG on ``*SPHRUN_CONTROL_SPH`` HGTL (docs/formulations.md).
@@ -173,6 +174,18 @@ def rates(n_real, inter, F, Fd, dt, rho_ref, L, rho, J):
         J[i] = det
         if det > 0.0:
             rho[i] = rho_ref[i] / det
+
+
+@njit(cache=True, parallel=True)
+def corrected_F(n_real, F, B, Fc):
+    """Fc_i = I + (F_i − I) B_i: FORM 7's F with the reference correction (the hourglass error's F)."""
+    for i in prange(n_real):
+        for a in range(3):
+            for b in range(3):
+                acc = 1.0 if a == b else 0.0
+                for c in range(3):
+                    acc += (F[i, a, c] - (1.0 if a == c else 0.0)) * B[i, c, b]
+                Fc[i, a, b] = acc
 
 
 @njit(cache=True, parallel=True)

@@ -210,3 +210,21 @@ def test_reference_update_composes_the_deformation(tmp_path):
     J12 = np.linalg.det(I + A1) * np.linalg.det(I + A2)
     assert np.allclose(b.passes.h_ref, h0 * np.cbrt(J12), rtol=1e-12)
     assert np.allclose(b.passes.V0, b.mass / (b.rho0 / J12), rtol=1e-12)
+
+
+@pytest.mark.parametrize("form", [7, 8])
+def test_affine_motion_has_no_hourglass_force(tmp_path, form):
+    """The hourglass error uses the corrected F (FORM 7: I + (F - I) L0^-1), so an affine motion, which F
+    predicts exactly, costs no hourglass force anywhere, free surfaces included; a non-affine one does."""
+    run, b = _body(tmp_path, form)
+    X = b.passes.X.copy()
+    inter = b.interacting(0.0)
+    b.state.x[:] = X + X @ A.T
+    b.passes.deformation(inter)
+    b.force_pass(0.0, 0.0)
+    scale = b.passes.E.max() * (1.0 ** 2) * np.abs(A).max()  # E dp^2 |A|: the force of a unit error
+    assert np.abs(b.passes.fhg).max() < 1e-12 * scale
+    b.state.x[::7, 0] += 0.01  # a non-affine perturbation
+    b.passes.deformation(inter)
+    b.force_pass(0.0, 0.0)
+    assert np.abs(b.passes.fhg).max() > 1e-6 * scale
