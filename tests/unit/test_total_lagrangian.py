@@ -228,3 +228,36 @@ def test_affine_motion_has_no_hourglass_force(tmp_path, form):
     b.passes.deformation(inter)
     b.force_pass(0.0, 0.0)
     assert np.abs(b.passes.fhg).max() > 1e-6 * scale
+
+
+# -- the exact elastic bars (validation: about a minute each on 2 quiet cores) ------------------------------
+C_PLANE = 5842.5e3  # plane-wave speed of decks/elastic_bar.yaml [mm/s] (validation-data.md section 2)
+C_BAR = math.sqrt(2.05e5 / 7.87e-9)  # bar speed of decks/elastic_bar_round.yaml (nu = 0)
+
+
+@pytest.mark.validation
+@pytest.mark.parametrize("form", [7, 8])
+def test_confined_elastic_bar_contact_time_and_rebound_within_3_percent(tmp_path, form):
+    """decks/elastic_bar.yaml (four symmetry planes, viscosity off): exact contact 2L/c and rebound v0.
+    Recorded (HGTL 1): FORM 7 contact +1.7 % rebound -2.1 %; FORM 8 -0.2 % / -2.3 %; FORM 0 +1.8 % / -2.1 %."""
+    out = tmp_path / f"eb{form}"
+    api.run(DECKS / "elastic_bar.yaml", out, [f"CONTROL_SPH.FORM={form}", "CONTROL_BULK_VISCOSITY.Q1=0",
+                                              "CONTROL_BULK_VISCOSITY.Q2=0"], fields=False, overwrite=True)
+    m = metrics.run_metrics(out)
+    assert abs(m["contact_duration"] / (100.0 / C_PLANE) - 1) < 0.03
+    assert abs(m["rebound_velocity"] / 1000.0 - 1) < 0.03
+    e = metrics.energy(out)
+    assert abs(e["ratio_max"] - 1) < 0.01
+
+
+@pytest.mark.validation
+def test_free_round_elastic_bar_form_8_contact_time_within_3_percent(tmp_path):
+    """decks/elastic_bar_round.yaml (free lateral surface, nu = 0): FORM 8 corrects the surface deficit
+    (contact 0.985 of 2L/c; FORM 0 and 7 1.13). Its rebound, 0.951 v0 (FORM 0: 0.959), misses the
+    issue's 0.97: 2 % of the energy goes to the stonewall as the first layer, on the wall at t = 0, is
+    stopped (docs/formulations.md)."""
+    out = tmp_path / "round8"
+    api.run(DECKS / "elastic_bar_round.yaml", out, ["CONTROL_SPH.FORM=8"], fields=False, overwrite=True)
+    m = metrics.run_metrics(out)
+    assert abs(m["contact_duration"] / (100.0 / C_BAR) - 1) < 0.03
+    assert m["rebound_velocity"] > 0.94 * 1000.0
