@@ -261,3 +261,31 @@ def test_free_round_elastic_bar_form_8_contact_time_within_3_percent(tmp_path):
     m = metrics.run_metrics(out)
     assert abs(m["contact_duration"] / (100.0 / C_BAR) - 1) < 0.03
     assert m["rebound_velocity"] > 0.94 * 1000.0
+
+
+SPC_DECK = """
+CONTROL_TERMINATION: {ENDTIM: 1.0e-6}
+CONTROL_SPH: {FORM: %d}
+SECTION_SPH: {SECID: 1}
+MAT_ELASTIC: {MID: 1, RO: 7.85e-9, E: 2.0e5, PR: 0.3}
+PART: {PID: 1, SECID: 1, MID: 1}
+DEFINE_SPH_MESH_BOX: {XMIN: 0.0, YMIN: 0.0, ZMIN: 0.0, XLEN: 4.0, YLEN: 4.0, ZLEN: 4.0, IPID: 1, NX: 4, NY: 4, NZ: 4}
+INITIAL_VELOCITY_GENERATION: {ID: 1, STYP: 2, VX: 1.0e4, OMEGA: 2.0e4, NX: 0.0, NY: 0.0, NZ: 1.0, XC: 2.0, YC: 2.0}
+BOUNDARY_SPC_NODE: [[1, 0, 1, 1, 1]]
+"""
+
+
+@pytest.mark.parametrize("form", [7, 8])
+def test_spc_and_initial_velocity_generation_act_on_the_total_lagrangian_body(tmp_path, form):
+    from sphrun.deck.yamlfile import read_yaml_string
+    from sphrun.model.build import build_model
+
+    model = build_model(read_yaml_string(SPC_DECK % form))
+    v0 = model.particles.v.copy()
+    assert np.abs(v0[:, 1]).max() > 0  # the rotation part of the generated velocity
+    res = Integrator(model).run()
+    st = res.state
+    assert res.stop_reason == "endtim"
+    assert np.array_equal(st.x[0], model.particles.x[0]) and np.all(st.v[0] == 0)  # particle id 1 fixed
+    assert not np.array_equal(st.x[1], model.particles.x[1])
+    assert np.isfinite(st.v).all() and np.abs(st.v).max() < 2 * np.abs(v0).max()

@@ -6,6 +6,10 @@ description: |
 runs:
   sph_form0: {deck: decks/elastic_bar.yaml, set: ["CONTROL_BULK_VISCOSITY.Q1=0", "CONTROL_BULK_VISCOSITY.Q2=0"],
               fields: false}
+  sph_form7: {deck: decks/elastic_bar.yaml, set: ["CONTROL_BULK_VISCOSITY.Q1=0", "CONTROL_BULK_VISCOSITY.Q2=0",
+                                                  "CONTROL_SPH.FORM=7"], fields: false}
+  sph_form8: {deck: decks/elastic_bar.yaml, set: ["CONTROL_BULK_VISCOSITY.Q1=0", "CONTROL_BULK_VISCOSITY.Q2=0",
+                                                  "CONTROL_SPH.FORM=8"], fields: false}
 reference_label: exact 1D solution (plane-wave speed)
 reference_values: {contact_duration: 1.7115940e-05, rebound_velocity: 1000.0, peak_wall_force: 735.66}
 quantities: [contact_duration, rebound_velocity, peak_wall_force, energy_ratio]

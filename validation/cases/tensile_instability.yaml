@@ -15,6 +15,8 @@ runs:
   tension_as: {generate: [validation/cases/tensile_block.py, "--rate=5e2", --aseps, "0.3", --asn, "4"]}
   compression: {generate: [validation/cases/tensile_block.py, "--rate=-5e2"]}
   tension_1e3_as: {generate: [validation/cases/tensile_block.py, "--rate=1e3", --aseps, "0.3", --asn, "4"]}
+  tension_form7: {generate: [validation/cases/tensile_block.py, "--rate=5e2", --form, "7"]}
+  tension_form8: {generate: [validation/cases/tensile_block.py, "--rate=5e2", --form, "8"]}
 reference_label: undisturbed lattice (r = 1)
 reference_values: {nn_min: 1.0, nn_p01: 1.0, nn_mean: 1.0}
 quantities: [nn_min, nn_p01, nn_mean, nn_cov, paired_fraction, clumped_fraction, energy_ratio]
@@ -29,4 +31,7 @@ discussion: |
   pairing, from about 10 us to about 20 us: once a pair has relieved its stress, R (built from the
   particle's own tensile stress) vanishes and nothing pushes the pair apart. ASEPS = 1 is unstable
   (the energy ratio explodes): keep ASEPS about 0.3 (Gray et al.). tests/unit/test_tensile_instability.py
-  asserts all of this.
+  asserts all of this. The total-Lagrangian forms (tension_form7, tension_form8: the same tension,
+  FORM 7 and 8, no artificial stress) do not pair: their kernel is fixed in the reference
+  configuration, so Swegle's instability does not arise (1 % quantile of r above 0.97 throughout,
+  asserted by tests/unit/test_tensile_instability.py).
