@@ -289,3 +289,17 @@ def test_spc_and_initial_velocity_generation_act_on_the_total_lagrangian_body(tm
     assert np.array_equal(st.x[0], model.particles.x[0]) and np.all(st.v[0] == 0)  # particle id 1 fixed
     assert not np.array_equal(st.x[1], model.particles.x[1])
     assert np.isfinite(st.v).all() and np.abs(st.v).max() < 2 * np.abs(v0).max()
+
+
+@pytest.mark.validation
+@pytest.mark.parametrize("form", [7, 8])
+def test_paper_taylor_bar_energy_ratio_within_1_percent(tmp_path, form):
+    """The paper's Taylor bar to 3 ms (16-22 thousand cycles): the energy ratio, hourglass energy included,
+    stays within 1 % (validation/report.md, taylor_bar_tl)."""
+    out = tmp_path / f"tb{form}"
+    res = api.run(DECKS / "taylor_bar.yaml", out, [f"CONTROL_SPH.FORM={form}"], fields=False, overwrite=True)
+    assert res.stop_reason == "endtim"
+    g = metrics.glstat(out)
+    r = g["total energy / initial energy"]
+    assert np.abs(r - 1).max() < 0.01
+    assert g["hourglass energy"][-1] > 0  # booked, and part of the balance
