@@ -10,7 +10,9 @@ instead of the updated-Lagrangian traversals. The cycle is the same leapfrog; wh
 * ``force_pass``: P = J σ F⁻ᵀ and the pair forces, artificial viscosity and hourglass control;
   the hourglass work is booked as hourglass energy (glstat), by the trapezoid rule of the
   mid-step velocity, the same rule as the internal energy;
-* ``stable_dt``: h_ref · (min_j |x_ij| / |X_ij|) / (c + |v|) — a compressed face shortens the step.
+* ``stable_dt``: h0 · s · (min_j |x_ij| / |X_ij|) / (c + |v|) — a compressed face shortens the step; s is
+  the product of those spacing ratios at the reference updates (1 without updates), so a face that was
+  compressed when it became the reference keeps its short step.
 
 Reference update (``*SPHRUN_CONTROL_SPH`` TLUPD cycles, or TLSTRN: when some particle's
 ‖F − I‖ (Frobenius) exceeds it; both off by default): the current state becomes the reference —
@@ -85,6 +87,9 @@ class ReferencePairs:
         self.Q = np.zeros((n, 3, 3))
         self.J = np.ones(n)
         self.ratio = np.ones(n)
+        # the spacing of the time step across reference updates: h0 * dt_scale * ratio, dt_scale the product of
+        # the spacing ratios at the updates (a compressed face stays compressed when it becomes the reference)
+        self.dt_scale = np.ones(n)
         self.fhg = np.zeros((n, 3))
         self.fhg_old = np.zeros((n, 3))
         self.E = np.zeros(n)
@@ -107,6 +112,7 @@ class ReferencePairs:
             J = np.linalg.det(self.F[:n])
             J = np.where(J > 0, J, 1.0)
             self.rho_ref = self.rho_ref / J
+            self.dt_scale = self.dt_scale * self.ratio
             self.h_ref = np.clip(self.h_ref * np.cbrt(J), b.hmin, b.hmax)  # within the section's bounds
         self.X = st.x.copy()
         self.V0 = np.where(self.rho_ref > 0, b.mass / np.where(self.rho_ref > 0, self.rho_ref, 1.0), 0.0)
@@ -235,7 +241,7 @@ class ReferencePairs:
         import copy
 
         keep = ("X", "h_ref", "rho_ref", "V0", "B", "Bc", "F", "Fc", "Fd", "Q", "J", "ratio", "fhg", "fhg_old", "_x",
-                "_v", "ghost_src", "ghost_M", "ghost_b", "_Xe", "_V0e", "_me", "_Ee", "_he")
+                "_v", "dt_scale", "ghost_src", "ghost_M", "ghost_b", "_Xe", "_V0e", "_me", "_Ee", "_he")
         out = {k: getattr(self, k).copy() for k in keep if hasattr(self, k)}
         out.update(lists=copy.deepcopy(self.lists), builds=self.builds, since=self.since_update,
                    width=self.width, renorm_stats=dict(self.renorm_stats))
@@ -289,7 +295,8 @@ class TLSPHBody(SPHBody):
 
     def stable_dt(self, t: float) -> tuple[float, StepLimit]:
         inter = self.interacting(t)
-        dt_i, k = steps.sph_time_step(self.n, inter, self.c, self.vh, self.passes.h_ref * self.passes.ratio)
+        rp = self.passes
+        dt_i, k = steps.sph_time_step(self.n, inter, self.c, self.vh, self.h0 * rp.dt_scale * rp.ratio)
         if k < 0:
             return math.inf, StepLimit()
         return self.tssfac * float(dt_i), StepLimit("sph", int(self.model.particles.ids[k]), int(self.part_ids[k]))
