@@ -20,7 +20,7 @@ discussion: |
   +0.8 % and +1.3 % (target 2 %), VX_max +4.0 % and +2.5 % (5 %), final length 45.82 mm (+0.34 %, target
   1 %) and face diameter 12.25 mm (+0.18 mm, target one spacing, 1 mm); the energy ratio stays within
   0.9912-1.0 to 3 ms with the hourglass energy at 0.09 % of the initial energy. It matches the
-  renormalised updated-Lagrangian FORM 1 on the shape (45.82 / 12.33 mm) and is closer to the FEM on the
+  renormalised updated-Lagrangian FORM 1 on the shape (45.82 / 12.34 mm) and is closer to the FEM on the
   displacements. FORM 7 (no correction) keeps the final length (-0.9 %) and the face (+0.7 mm) but misses
   the history targets: head UX_max +15.7 %, head VX_max +30.6 %, tail UX_max +16.1 % (tail VX_max -2.5 %):
   its uncorrected gradient is soft at the free surfaces, as FORM 0's, and the bar leaves the wall faster;
