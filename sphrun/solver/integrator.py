@@ -173,7 +173,7 @@ class Integrator:
         if ctl.endcyc and st.cycle >= ctl.endcyc:
             return "endcyc", f"reached ENDCYC {ctl.endcyc}"
         dt_half, st.dt_controlled_by = self.stable_dt(st.t)
-        dt_half = min(dt_half, ctl.endtim - st.t)
+        # the guards judge the stable step, not the last step cut to reach ENDTIM exactly
         stop = self._collapsed(dt_half)
         if stop:
             return stop
@@ -183,6 +183,7 @@ class Integrator:
                                  f"at t = {st.t:.6e} ({st.dt_controlled_by})")
             self.erode_small_dt(ctl.dtmin * self.dt0)
             dt_half, st.dt_controlled_by = self.stable_dt(st.t)
+        dt_half = min(dt_half, ctl.endtim - st.t)
         kick = 0.5 * dt_half if self.dt_prev is None else 0.5 * (self.dt_prev + dt_half)
         keep_old = bool(self.model.walls)
         for b in self.bodies:

@@ -71,3 +71,19 @@ def test_guard_band_that_excludes_1_is_a_deck_error(tmp_path, capsys):
 def test_normal_runs_record_the_guards_in_the_interpretations():
     m = build_model(read_yaml_string(Path(TAYLOR).read_text(), name=TAYLOR))
     assert any(n.startswith("run guards: the energy ratio must stay [0.5, 2]") for n in m.interpretations)
+
+
+def test_the_step_cut_to_reach_endtim_is_no_dtmin_stop():
+    """The last step is cut to land on ENDTIM; DTMIN (and MAXCYC) judge the stable step, so a short last step
+    ends the run with 'endtim', not 'dtmin' (it did: the Wilkins FORM 8 run stopped at t = 0.99993 ENDTIM)."""
+    from pathlib import Path
+
+    from sphrun import api
+    from sphrun.solver.integrator import Integrator
+
+    deck = Path(__file__).resolve().parents[2] / "decks" / "elastic_bar.yaml"
+    dt0 = Integrator(api.build(deck, ["CONTROL_TERMINATION.ENDCYC=1"])[1]).run().state.dt
+    res = Integrator(api.build(deck, [f"CONTROL_TERMINATION.ENDTIM={1.5 * dt0!r}",
+                                      "CONTROL_TERMINATION.DTMIN=0.9"])[1]).run()
+    assert res.stop_reason == "endtim" and res.cycles == 2
+    assert res.state.t == 1.5 * dt0
