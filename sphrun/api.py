@@ -87,6 +87,17 @@ def check(path: str | os.PathLike, sets: list[str] | None = None, params: dict |
     }
 
 
+def file_digests(files: list[str]) -> list[list[str]]:
+    """[path, sha256] of the deck and every file it includes, in reading order."""
+    import hashlib
+
+    out = []
+    for f in files:
+        with open(f, "rb") as fh:
+            out.append([str(f), hashlib.sha256(fh.read()).hexdigest()])
+    return out
+
+
 def deck_digest(files: list[str]) -> str:
     """sha256 over the bytes of the deck and every file it includes, in reading order."""
     import hashlib
@@ -109,12 +120,17 @@ def prepare_outdir(outdir: str | os.PathLike, overwrite: bool):
 def run(path: str | os.PathLike, outdir: str | os.PathLike | None = None, sets: list[str] | None = None,
         params: dict | None = None, endtim: float | None = None, threads: int | None = None,
         fields: bool = True, overwrite: bool = False, observer=None, lenient: bool = False,
-        command: str = ""):
+        command: str = "", restart: str | os.PathLike | None = None):
     """Run a deck: build the model, run the solver with the writers; returns the RunResult.
 
     The output directory is locked while the run writes there and ``overwrite`` removes only what a
     previous run wrote (:mod:`sphrun.output.outdir`); SIGTERM and SIGHUP end the run as Ctrl-C does,
     with its outputs flushed and stop reason ``interrupted`` (:mod:`sphrun.signals`, main thread only).
+
+    ``restart``: a d3dump file (:mod:`sphrun.output.d3dump`) of a run of the same deck, overrides and
+    sphrun version (:func:`sphrun.output.d3dump.check_compatible`); the run continues from it in place,
+    in the output directory of that run (default: the folder holding its ``d3dump/``), bitwise as the
+    uninterrupted run would have gone on (docs/stops.md, "Restart").
     """
     from pathlib import Path
 
@@ -137,18 +153,35 @@ def run(path: str | os.PathLike, outdir: str | os.PathLike | None = None, sets: 
         sets = list(sets or [])
         if endtim is not None:
             sets.append(f"CONTROL_TERMINATION.ENDTIM={endtim!r}")
+        dump = _read_restart(restart, overwrite) if restart is not None else None
         deck, model, records = build(path, sets, params, lenient)
-        out = Path(outdir) if outdir is not None else Path.cwd() / (Path(path).stem + ".out")
+        out = Path(outdir) if outdir is not None else _default_outdir(path, restart)
+        digests = file_digests(deck.files)
+        if dump is not None:
+            from .output.d3dump import check_compatible
+
+            check_compatible(dump[0], deck_digest(deck.files), digests, records, params, nthreads)
         with OutdirLock.acquire(out, command):
-            prepare_outdir(out, overwrite)
-            info = {"deck": str(path), "deck_digest": deck_digest(deck.files), "overrides": records,
+            listed = None
+            if dump is not None:
+                listed = _previous_files(out)
+            else:
+                prepare_outdir(out, overwrite)
+            info = {"deck": str(path), "deck_digest": deck_digest(deck.files), "file_digests": digests,
+                    "params": dict(params or {}), "overrides": records,
                     "threads": nthreads, "command": command, "files": deck.files,
                     "echo": dumps_k(deck, headers=True).splitlines(),
                     "form": model.control.form, "sph_particles": len(model.particles),
                     "solid_elements": len(model.hexes)}
+            if dump is not None:
+                info["restarts"] = list(dump[0].get("restarts") or []) + [
+                    {"from": str(restart), "time": dump[0]["time"], "cycle": dump[0]["cycle"]}]
             writers = Writers(model, out, info, fields=fields)
+            if dump is not None:
+                writers.resume(dump[1]["writers"], listed)
             try:
-                result = run_model(model, writers, observer, threads=nthreads)
+                result = run_model(model, writers, observer, threads=nthreads,
+                                   saved=dump[1]["solver"] if dump is not None else None)
             except BaseException as exc:  # before or after the time loop: still close the outputs
                 reason = "interrupted" if isinstance(exc, KeyboardInterrupt) else "error"
                 writers.close(writers.state, reason, _escaped(exc, writers.state))
@@ -157,6 +190,43 @@ def run(path: str | os.PathLike, outdir: str | os.PathLike | None = None, sets: 
         restore()
     result.outdir = out
     return result
+
+
+def _read_restart(restart, overwrite: bool):
+    from .errors import DeckError, Where
+    from .output.d3dump import read_dump
+
+    if overwrite:
+        raise DeckError("--restart continues a run in place; --overwrite would remove that run's files",
+                        Where("--overwrite"), expected="--restart FILE without --overwrite")
+    return read_dump(restart)
+
+
+def _default_outdir(path, restart):
+    """-o by default: ``<deck stem>.out/``; with --restart the run folder holding the dump's ``d3dump/``."""
+    from pathlib import Path
+
+    from .output.d3dump import DUMP_DIR
+
+    if restart is not None and Path(restart).resolve().parent.name == DUMP_DIR:
+        return Path(restart).resolve().parent.parent
+    return Path.cwd() / (Path(path).stem + ".out")
+
+
+def _previous_files(out) -> list[str]:
+    """The files the run.json of the run to continue lists (refused when there is none)."""
+    import json
+
+    from .errors import DeckError, Where
+
+    try:
+        doc = json.loads((out / "run.json").read_text(encoding="utf-8"))
+        files = [f for f in doc["files"] if isinstance(f, str)]
+    except (OSError, ValueError, KeyError, TypeError) as exc:
+        raise DeckError(f"output directory {out} has no readable run.json of the run to continue "
+                        f"({type(exc).__name__}: {exc})", Where("--restart"),
+                        expected="-o the output directory of the dumped run") from None
+    return files
 
 
 def _escaped(exc: BaseException, state) -> str:

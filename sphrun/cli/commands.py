@@ -133,18 +133,15 @@ def _print_check(rep: dict) -> None:
 @click.option("--overwrite", is_flag=True,
               help="Replace a previous run's files in OUTDIR (only those its run.json lists; anything else "
                    "there makes the run refuse to start, deleting nothing).")
-@click.option("--restart", type=click.Path(dir_okay=False), default=None, help="Continue from a d3dump restart file.")
+@click.option("--restart", type=click.Path(dir_okay=False), default=None, help="Continue a run in place from one of its restart dumps (OUTDIR/d3dump/d3dumpNN); "
+                   "default OUTDIR: the folder holding that d3dump/.")
 @click.option("--lenient", is_flag=True, help="Warn instead of failing on physics sphrun does not implement.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 def run_cmd(deck, outdir, sets, params, endtim, threads, no_fields, overwrite, restart, lenient, quiet):
     """Run a deck to its termination time; writes LS-DYNA-style histories, fields and run.json."""
     from .. import api
-    from ..errors import DeckError, Where
     from ..solver.integrator import STOP_EXIT
 
-    if restart:
-        raise DeckError("--restart is not implemented yet", Where("--restart"),
-                        expected="a fresh run (restart dumps are a later feature)")
     con = console_out() if not quiet else None
     progress = None
     if con is not None and sys.stderr.isatty():
@@ -171,18 +168,19 @@ def run_cmd(deck, outdir, sets, params, endtim, threads, no_fields, overwrite, r
     if progress is not None:
         with progress:
             task = progress.add_task("run", total=None, t="0", cycle=0, dt="-", ratio="1.0000")
-            res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, observer, lenient)
+            res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, observer, lenient,
+                       restart)
     else:
-        res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, None, lenient)
+        res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, None, lenient, restart)
     _print_run(res, con)
     code = STOP_EXIT.get(res.stop_reason, 3)
     if code:
         raise SystemExit(code)
 
 
-def _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, observer, lenient):
+def _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, observer, lenient, restart):
     return api.run(deck, outdir, list(sets), _params(params), endtim, threads, not no_fields, overwrite,
-                   observer, lenient, command=" ".join(sys.argv))
+                   observer, lenient, command=" ".join(sys.argv), restart=restart)
 
 
 def _print_run(res, con) -> None:

@@ -262,7 +262,7 @@ class Outputs:
     nodout: float = 0.0
     sphout: float = 0.0
     d3plot: float = 0.0
-    d3dump: float = 0.0
+    d3dump: int = 0  # cycles between restart dumps (*DATABASE_BINARY_D3DUMP DT, LS-DYNA's CYCL)
     history: tuple[HistoryPoint, ...] = ()
     history_sph: tuple[int, ...] = ()  # particle indices for sphout
 

@@ -27,6 +27,16 @@ def outputs(deck, b, particles, nodes, pidx, nidx) -> Outputs:
         if d3["LCDT"]:
             b.unsupported(d3, "LCDT", "a d3plot interval curve (LCDT)")
     dump = deck.first("DATABASE_BINARY_D3DUMP")
+    every = 0
+    if dump is not None:  # LS-DYNA: for D3DUMP the first field is a cycle count (CYCL)
+        v = dump["DT"] or 0.0
+        if not (v >= 0 and float(v).is_integer() and v < 2**62):
+            raise ModelError(f"the restart-dump interval {v!r} is not a whole number of cycles", dump.where_of("DT"),
+                             dump.full_name, "DT", expected="cycles between restart dumps: 0 (none) or a whole "
+                                                            "number >= 1 (LS-DYNA's CYCL)")
+        every = int(v)
+        if dump["NPLTC"]:
+            b.unsupported(dump, "NPLTC", "a restart-dump count (NPLTC; give DT, the cycles between dumps)")
     history: list[HistoryPoint] = []
     seen = set()
     for e in deck.find("DATABASE_HISTORY_NODE"):
@@ -70,4 +80,4 @@ def outputs(deck, b, particles, nodes, pidx, nidx) -> Outputs:
                                          expected="the id of an SPH particle")
                     hsph.append(pidx[i])
     return Outputs(dts["glstat"], dts["matsum"], dts["rwforc"], dts["nodout"], dts["sphout"], d3dt,
-                   (dump["DT"] or 0.0) if dump is not None else 0.0, tuple(history), tuple(hsph))
+                   every, tuple(history), tuple(hsph))

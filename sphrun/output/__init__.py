@@ -43,13 +43,17 @@ ParaView .pvd), :mod:`.manifest` (run.json, run.log).
 from __future__ import annotations
 
 import math
+import sys
 import time as _time
 from pathlib import Path
 
 from .. import log as _log
 from .. import signals as _signals
+from .d3dump import Dumps
 from .fields import FieldWriter
 from .history import CHUNK, FLUSH_S, Cadence, make_histories
+from .positions import resume_writers, writer_positions
+from .switches import SenseSwitches
 from .manifest import FINISHED, Manifest, RunLog, now_iso, start_lines, summary_lines
 
 __all__ = ["Writers"]
@@ -70,6 +74,9 @@ class Writers:
         self.field_cadence = Cadence(model.outputs.d3plot if self.fields_enabled else 0.0)
         self.manifest = Manifest(model, self.outdir, self.info)
         self.runlog = RunLog(self.outdir)
+        self.dumps = Dumps(self.outdir, model.outputs.d3dump)
+        self.switches = SenseSwitches(self.outdir)
+        self.resumed: dict | None = None  # the positions a restart continues from (:meth:`resume`)
         self._t0 = _time.perf_counter()
         self.progress_s = float(progress_s)
         self._progress_at = _time.monotonic()
@@ -100,6 +107,7 @@ class Writers:
         paths = [p for h in self.histories for p in h.files()]
         if self.fields is not None:
             paths += self.fields.files()
+        paths += self.dumps.files()
         if self.manifest.path.exists():
             paths.append(self.manifest.path)
         if self.runlog.opened:
@@ -118,6 +126,11 @@ class Writers:
             self.manifest.started = now_iso()
             self._started = True
             self.state = state
+            if self.resumed is not None:
+                self._log_restart()
+                self._update_next()
+                self._running(state)
+                return
             planned = ["run.log"] + [p.relative_to(self.outdir).as_posix() for h in self.histories
                                      for p in (h.path, h.csv_path)]
             self._running(state, planned)  # run.json first: it lists every file before it exists
@@ -161,6 +174,74 @@ class Writers:
         with _signals.critical():
             for h in self.histories:
                 h.flush()
+
+    # -- restart dumps and sense switches (.d3dump, .switches) -------------------------------------
+    def resume(self, positions: dict, listed: list[str]) -> None:
+        """Continue a dumped run in place (:func:`.positions.resume_writers`); ``start`` then appends."""
+        resume_writers(self, positions, listed)
+
+    def dump(self, state, tree, why: str, final: bool = False):
+        """Write a restart dump of solver state ``tree`` and the writers' positions; returns its path."""
+        with _signals.critical(deliver=not final):
+            pos = writer_positions(self)
+            info = self.info
+            header = {"deck": info.get("deck"), "deck_digest": info.get("deck_digest"),
+                      "file_digests": info.get("file_digests"), "overrides": info.get("overrides", []),
+                      "params": info.get("params") or {},
+                      "threads": info.get("threads"), "time": float(state.t), "cycle": int(state.cycle),
+                      "why": why, "fields": self.fields is not None, "restarts": info.get("restarts", []),
+                      "written": now_iso()}
+            path = self.dumps.next_path()
+            self._running(state, [path.relative_to(self.outdir).as_posix()])  # listed before it exists
+            path = self.dumps.write(header, {"solver": tree, "writers": pos}, state.cycle)
+            self.note(f"restart dump {path.relative_to(self.outdir).as_posix()} at t = {state.t:.6e}, "
+                      f"cycle {state.cycle} ({why})")
+            return path
+
+    def dumped(self, cycle: int) -> bool:
+        return self.dumps.last_cycle == int(cycle)
+
+    def requests(self, state, save, prepare) -> str | None:
+        """At the end of a cycle: the D3DUMP dump when due, then a d3kil sense switch; returns the stop
+        message of ``sw1`` (the caller stops with ``interrupted`` and dumps), else None. ``save()``
+        gives the solver state, ``prepare()`` readies the neighbour counts of a field state."""
+        if self.dumps.due(state.cycle):
+            self.dump(state, save(), f"*DATABASE_BINARY_D3DUMP every {self.dumps.every} cycles")
+        switch = self.switches.poll()
+        if switch is None:
+            return None
+        when = f"t = {state.t:.6e}, cycle {state.cycle}"
+        self.note(f"sense switch {switch} (d3kil) at {when}")
+        if switch == "sw1":
+            return f"sense switch sw1 (d3kil): restart dump written and run stopped at {when}"
+        if switch == "sw2":
+            ratio = state.energy_ratio
+            line = (f"sphrun status (d3kil sw2): {when}, dt {state.dt:.4e}, energy ratio {ratio:.6f}, "
+                    f"wall {_time.perf_counter() - self._t0:.1f} s")
+            print(line, file=sys.stderr, flush=True)
+            self.note(line)
+        elif switch == "sw3":
+            self.dump(state, save(), "sense switch sw3 (d3kil)")
+        elif switch == "sw4":
+            if self.fields is None:
+                _log.warn("d3kil sw4: field states are off (--no-fields); no state written")
+            elif not self.fields.written(state):
+                prepare()
+                with _signals.critical():
+                    self._write_fields(state)
+        else:  # swa
+            self.flush()
+        return None
+
+    def _log_restart(self) -> None:
+        r = (self.info.get("restarts") or [{}])[-1]
+        self.runlog.write(["", f"restart {now_iso()}: "
+                               f"continuing from {r.get('from')} at t = {float(r.get('time', 0.0)):.6e}, "
+                               f"cycle {r.get('cycle')}",
+                           f"command: {self.info.get('command', '')}",
+                           "histories truncated back to the dump; later records are rewritten"])
+        self.runlog.section("warnings", _log.messages())
+        self._nwarn = len(_log.messages())
 
     def close(self, state, stop_reason: str, message: str = "") -> dict | None:
         if self._closed:

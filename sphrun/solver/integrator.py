@@ -36,12 +36,14 @@ from dataclasses import dataclass, field
 
 import numpy as np
 
+from .. import signals as _signals
 from ..contact.constraints import Constraints
 from ..errors import SolverError
 from ..model.model import Model
 from .body import NullTimer
 from .state import PartSums, State, WallState
 
+DUMP_AT_STOP = ("interrupted", "energy", "dtmin")  # stops that always leave a restart dump
 STOP_EXIT = {"endtim": 0, "endcyc": 0, "dtmin": 3, "nonfinite": 3, "energy": 3, "error": 3, "interrupted": 130}
 _SIDE_BY_SIDE = ("SPH parts and solid parts run side by side in one time loop; SPH-solid contact is not computed "
                  "(the particles and the elements do not interact)")
@@ -91,6 +93,8 @@ class Integrator:
             self.notes.append(_SIDE_BY_SIDE)
         self.dt0 = None  # the first step (DTMIN refers to it)
         self.dt_prev = None  # Δt^(n-1/2)
+        self._started = False  # the state at t = 0 is complete (a dump may be taken)
+        self._mid_cycle = False  # a cycle is under way (its state is not one to dump)
 
     def body(self, kind: str):
         """The body of ``kind`` ("sph" or "solid"), or None."""
@@ -218,9 +222,31 @@ class Integrator:
                     b.before_output()
             writers.step(st)
             tm.mark("output")
+            asked = self._requests(writers)
+            if asked:
+                return asked
         if ctl.endeng > 0 and abs(st.energy_ratio - 1.0) * 100.0 > ctl.endeng:
             return "energy", f"energy ratio {st.energy_ratio:.4f} changed by more than ENDENG {ctl.endeng:g} %"
         return self._out_of_band()
+
+    # -- restart dumps, sense switches (sphrun.output.d3dump, .switches) -----------------------------
+    def _before_output(self) -> None:
+        for b in self.bodies:
+            b.before_output()
+
+    def _requests(self, writers):
+        ask = getattr(writers, "requests", None)
+        msg = ask(self.state, self.save, self._before_output) if ask is not None else None
+        return ("interrupted", msg) if msg else None
+
+    def _final_dump(self, writers, reason: str) -> None:
+        """The dump at a stop: always after a signal, sw1 or a guard (the state between two cycles), at
+        ENDTIM/ENDCYC when D3DUMP asks for dumps; never of a non-finite or failed state."""
+        if writers is None or not hasattr(writers, "dump") or self._mid_cycle or not self._started:
+            return
+        if reason in DUMP_AT_STOP or (reason in ("endtim", "endcyc") and writers.dumps.every > 0):
+            if not writers.dumped(self.state.cycle):
+                writers.dump(self.state, self.save(), f"final dump: {reason}", final=True)
 
     # -- guards (SPHRUN_CONTROL_GUARDS, docs/stops.md) -----------------------------------------------
     def _out_of_band(self):
@@ -258,9 +284,13 @@ class Integrator:
                 self.start(writers)
             elif writers is not None:
                 writers.start(st, self.notes)
+            self._started = True
             self.timer.mark("integration")
             while True:
-                stop = self.cycle(writers)
+                with _signals.critical():  # a signal stops the run between two cycles (a state to dump)
+                    self._mid_cycle = True
+                    stop = self.cycle(writers)
+                    self._mid_cycle = False
                 if stop is not None:
                     reason, message = stop
                     break
@@ -277,6 +307,10 @@ class Integrator:
             raise
         wall = time.perf_counter() - t_wall
         if writers is not None:
+            try:
+                self._final_dump(writers, reason)
+            except OSError as exc:  # a full disk: the outputs still close
+                message += f" (the final restart dump failed: {exc.strerror or exc})"
             for b in self.bodies:
                 b.before_output()
             writers.close(st, reason, message)
@@ -308,12 +342,17 @@ class Integrator:
             b.restore(s)
 
 
-def run_model(model: Model, writers=None, observer=None, threads: int | None = None) -> RunResult:
-    """Run a Model to its termination; see :class:`Integrator`."""
+def run_model(model: Model, writers=None, observer=None, threads: int | None = None,
+              saved: dict | None = None) -> RunResult:
+    """Run a Model to its termination; see :class:`Integrator`. ``saved``: a full state
+    (:meth:`Integrator.save`, e.g. from a restart dump) to continue from."""
     if threads:
         import numba
 
         numba.set_num_threads(int(threads))
     if not len(model.particles) and not len(model.hexes):
         raise SolverError("the model has no SPH particles and no solid elements to run")
-    return Integrator(model).run(writers, observer)
+    integ = Integrator(model)
+    if saved is not None:
+        integ.restore(saved)
+    return integ.run(writers, observer, resume=saved is not None)
