@@ -106,6 +106,11 @@ def _scalar(node, ctx: _Ctx, what: str, keyword: str | None = None, field: str |
     v = node.value
     if node.style is None and v in ("~", "null", "Null", "NULL"):
         return None
+    try:
+        v.encode("utf-8")
+    except UnicodeEncodeError:  # a lone surrogate from an escape such as "\ud800"
+        raise DeckError(f"{what} holds a lone surrogate (an escape such as \\ud800 that is no character)",
+                        ctx.where(node), keyword, field, expected="text of real Unicode characters") from None
     return v
 
 

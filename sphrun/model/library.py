@@ -108,4 +108,22 @@ def material(b: Builder, e: Entry, kind: int, eos: Eos | None, part: Entry,
                "the pressure comes from the material's bulk modulus, the EOS is not used")
     props = r.props.copy()
     props.flags.writeable = False
-    return Material(e["MID"], kind, r.rho, props, r.shear_modulus, r.bulk_modulus, params.get("TITLE") or "")
+    mat = Material(e["MID"], kind, r.rho, props, r.shear_modulus, r.bulk_modulus, params.get("TITLE") or "")
+    _finite_wave_speed(e, mat)
+    return mat
+
+
+def _finite_wave_speed(e: Entry, mat: Material) -> None:
+    """The time step is h / c: a wave speed that overflows (E 1e300 with RO 1e-300) or vanishes is refused
+    at the card instead of a run whose time step is 0 or inf."""
+    import math
+
+    with np.errstate(all="ignore"):
+        c = mat.sound_speed
+    if not (math.isfinite(c) and c > 0) or not all(math.isfinite(v) for v in (mat.rho, mat.bulk_modulus,
+                                                                                mat.shear_modulus)):
+        field = "RO" if "RO" in e.resolved_values() else None
+        raise e.error(f"the material's wave speed sqrt((K + 4G/3)/RO) is {c:g} (RO {mat.rho:g}, K {mat.bulk_modulus:g}, "
+                      f"G {mat.shear_modulus:g}): no finite, positive time step follows from it", field,
+                      expected="moduli and density whose ratio is a finite, positive number in the deck's units",
+                      cls=ModelError)
