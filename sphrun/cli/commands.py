@@ -211,13 +211,16 @@ def _print_run(res, con) -> None:
 @click.option("--paper", is_flag=True, help="Add the seed paper's LS-DYNA values as separate, labelled rows.")
 @click.option("--format", "fmt", type=click.Choice(["table", "markdown", "csv", "json"]), default="table")
 @click.option("--quantity", "quantities", multiple=True, help="Quantities to compare (default: the paper's four).")
-def compare_cmd(runs, ref, paper, fmt, quantities):
+@click.option("--partial", is_flag=True,
+              help="Compare runs that did not finish (stopped early, or killed) too, with a warning; "
+                   "by default such a run is refused.")
+def compare_cmd(runs, ref, paper, fmt, quantities, partial):
     """Error table of runs against a reference, in the shape of the seed paper's Tables 1-2."""
     import json
 
     from ..post import compare as C
 
-    table = C.compare(list(runs), ref, list(quantities) or None, paper)
+    table = C.compare(list(runs), ref, list(quantities) or None, paper, partial=partial)
     if fmt == "json":
         click.echo(json.dumps(C.json_rows(table), indent=2))
     elif fmt == "markdown":
@@ -307,6 +310,11 @@ def _main(argv: list[str] | None) -> int:
     except click.ClickException as err:
         err.show()
         return 2
+    except OSError as err:  # the machine, not the input: a full disk, a folder that became read-only
+        name = f" {err.filename}:" if getattr(err, "filename", None) else ""
+        click.echo(f"error:{name} {err.strerror or err} (sphrun could not write its outputs; what was written "
+                   "before stays in place, run.json says how far the run got)", err=True)
+        return 3
     except SystemExit as exc:  # run: the stop reason's exit code
         return int(exc.code or 0)
     return 0

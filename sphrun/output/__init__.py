@@ -274,6 +274,9 @@ class Writers:
             attempt(h.name, h.flush)
         if self.fields is not None and state is not None and not self.fields.written(state):
             attempt("d3plot", self._write_fields, state)  # the final state
+        if first and stop_reason in FINISHED:  # the run reached its end, its outputs did not
+            stop_reason, message = "error", (f"the run reached its end ({message}) but writing the outputs "
+                                             f"failed: {errors[0]}")
         wall = _time.perf_counter() - self._t0
         new_warn = _log.messages()[self._nwarn:]
         if new_warn:
@@ -296,9 +299,12 @@ class Writers:
             first.append(exc)
         for e in errors:
             _log.warn(f"output: {e}")
-        if first and stop_reason in FINISHED:
+        if first and doc.get("stop_reason") == "error" and self._finished_before_close(errors):
             raise first[0]
         return doc
+
+    def _finished_before_close(self, errors) -> bool:
+        return bool(errors) and "the run reached its end" in (self.document or {}).get("message", "")
 
     # -- internals --------------------------------------------------------------------------------
     def _running(self, state, extra=()) -> None:

@@ -79,6 +79,7 @@ stops early leaves every flushed sample and no partial line. Nothing here is cal
 from __future__ import annotations
 
 import math
+import os
 import time as _time
 from pathlib import Path
 
@@ -150,6 +151,21 @@ def _row3(arr, i) -> tuple[float, float, float]:
 
 def _at(arr, i, default=math.nan):
     return default if arr is None else arr[i]
+
+
+def append_records(path: Path, text: str) -> None:
+    """Append whole records: when the write fails (a full disk), the file is cut back to its size before,
+    so it never ends in a partial line; the error is re-raised."""
+    size = path.stat().st_size if path.exists() else 0
+    try:
+        with open(path, "a", encoding="utf-8", newline="\n") as fh:
+            fh.write(text)
+    except OSError:
+        try:
+            os.truncate(path, size)
+        except OSError:
+            pass
+        raise
 
 
 # --------------------------------------------------------------------------------------------------
@@ -257,12 +273,10 @@ class HistoryFile:
         if not self.opened:
             self.open()
         if self._text:
-            with open(self.path, "a", encoding="utf-8", newline="\n") as fh:
-                fh.write("".join(self._text))
+            append_records(self.path, "".join(self._text))
             self._text.clear()
         if self._csv:
-            with open(self.csv_path, "a", encoding="utf-8", newline="\n") as fh:
-                fh.write("".join(self._csv))
+            append_records(self.csv_path, "".join(self._csv))
             self._csv.clear()
         self._pending = 0
         self._last_flush = _time.monotonic()

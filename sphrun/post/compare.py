@@ -22,6 +22,7 @@ import yaml
 
 from ..errors import DeckError, Where
 from . import metrics
+from .runinfo import require_finished, run_info
 
 PAPER = Path(__file__).resolve().parents[1] / "data" / "paper_tables.yaml"
 STORED = Path(__file__).resolve().parents[2] / "validation" / "references"
@@ -36,27 +37,43 @@ def paper_rows() -> dict[str, dict[str, float]]:
 
 
 def _label(run: Path) -> str:
-    meta = run / "run.json"
-    if meta.exists():
-        m = json.loads(meta.read_text())
+    m = run_info(run)
+    if m is not None:
         form = m.get("form")
         kind = "FEM" if not m.get("sph_particles") and m.get("solid_elements") else f"SPH FORM {form}"
         return f"{run.name} ({kind})"
     return run.name
 
 
-def reference(ref: str, names: dict[int, str] | None = None) -> tuple[str, dict]:
-    """(label, values) of a reference given on the command line."""
+def _stored(c: Path) -> tuple[str, dict]:
+    """(label, values) of a stored reference JSON; any other shape is a DeckError naming the file."""
+    expected = 'a stored sphrun reference: {"meta": {...}, "values": {quantity: number}}'
+    try:
+        d = json.loads(c.read_bytes().decode("utf-8"))
+    except (OSError, ValueError) as exc:
+        raise DeckError(f"{c} is not readable JSON ({type(exc).__name__}: {str(exc)[:120]})", Where(str(c)),
+                        expected=expected) from None
+    vals = d.get("values") if isinstance(d, dict) else None
+    if not isinstance(vals, dict):
+        raise DeckError(f"{c} has no 'values' mapping", Where(str(c)), expected=expected)
+    bad = [k for k, v in vals.items() if v is not None and (isinstance(v, bool) or not isinstance(v, (int, float)))]
+    if bad:
+        raise DeckError(f"{c}: the value of {bad[0]!r} is not a number", Where(str(c)), expected=expected)
+    meta = d.get("meta") if isinstance(d.get("meta"), dict) else {}
+    return str(meta.get("label", c.stem)), vals
+
+
+def reference(ref: str, names: dict[int, str] | None = None, partial: bool = False) -> tuple[str, dict]:
+    """(label, values) of a reference given on the command line (a run folder must have finished,
+    :mod:`sphrun.post.runinfo`, unless ``partial``)."""
     p = Path(ref)
     if p.is_dir():
-        return _label(p), metrics.run_metrics(p)
+        why = require_finished(p, partial)
+        return _label(p) + (" [did not finish]" if why else ""), metrics.run_metrics(p)
     cand = [p, STORED / f"{ref}.json", STORED / ref]
     for c in cand:
         if c.is_file() and c.suffix == ".json":
-            d = json.loads(c.read_text())
-            if "values" not in d:
-                raise DeckError(f"{c} has no 'values'", Where(str(c)), expected="a stored sphrun reference")
-            return d.get("meta", {}).get("label", c.stem), d["values"]
+            return _stored(c)
     if p.is_file():
         from .lsdyna_ascii import read_nodout
 
@@ -71,24 +88,41 @@ def reference(ref: str, names: dict[int, str] | None = None) -> tuple[str, dict]
                     Where("--ref"), expected="a run directory, validation/references/NAME.json, or an LS-DYNA nodout")
 
 
-def compare(runs: list[str], ref: str, quantities: list[str] | None = None, paper: bool = False) -> dict:
-    """The table as data: {'quantities', 'ref': (label, values), 'rows': [...], 'paper': {...}}."""
+def compare(runs: list[str], ref: str, quantities: list[str] | None = None, paper: bool = False,
+            partial: bool = False) -> dict:
+    """The table as data: {'quantities', 'ref': (label, values), 'rows': [...], 'paper': {...}}.
+
+    A run (or reference run) that did not finish is refused (:func:`sphrun.post.runinfo.require_finished`),
+    or with ``partial`` compared with a warning and its row marked; a table in which no quantity has
+    both a value and a reference value is refused too (exit 2: it would be a table of dashes)."""
+    from .. import log
+
     q = list(quantities or metrics.QUANTITIES)
     run_paths = [Path(r) for r in runs]
+    late = {}
     for r in run_paths:
         if not r.is_dir():
             raise DeckError(f"run directory {r} does not exist", Where(str(r)), expected="an output directory of sphrun run")
+        why = require_finished(r, partial)
+        if why:
+            log.warn(f"{r}: {why}; compared anyway (--partial): its values come from partial histories")
+            late[r] = why
     names = {}
     if run_paths and (run_paths[0] / "nodout.csv").exists():
         nd = metrics.read_csv(run_paths[0] / "nodout.csv")
         names = {int(i): str(n) for i, n in zip(nd["id"], nd["name"])}
-    ref_label, ref_vals = reference(ref, names)
+    ref_label, ref_vals = reference(ref, names, partial)
     rows = []
     for r in run_paths:
         vals = metrics.run_metrics(r)
         err = {k: (100.0 * (vals[k] - ref_vals[k]) / ref_vals[k]
-                   if k in vals and k in ref_vals and ref_vals[k] else None) for k in q}
-        rows.append({"run": _label(r), "path": str(r), "values": {k: vals.get(k) for k in q}, "error_pct": err})
+                   if vals.get(k) is not None and ref_vals.get(k) else None) for k in q}
+        rows.append({"run": _label(r) + (" [did not finish]" if r in late else ""), "path": str(r),
+                     "values": {k: vals.get(k) for k in q}, "error_pct": err})
+    if rows and not any(v is not None for row in rows for v in row["error_pct"].values()):
+        raise DeckError(f"nothing to compare: no quantity of {', '.join(q)} has both a value in the runs and a "
+                        f"non-zero value in the reference {ref_label}", Where("--ref"),
+                        expected="runs and a reference that share quantities (--quantity NAME ...)")
     return {"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
             "rows": rows, "paper": paper_rows() if paper else {}}
 

@@ -36,19 +36,64 @@ from pathlib import Path
 import numpy as np
 
 
+TEXT_COLUMNS = ("name", "state")  # the only text columns of sphrun's CSV files (nodout, sphout)
+
+
 def read_csv(path: str | Path) -> dict[str, np.ndarray]:
-    """Columns of a sphrun CSV as arrays (numeric where possible)."""
-    with open(path, newline="") as fh:
-        rows = list(csv.reader(fh))
+    """Columns of a sphrun CSV as arrays (floats; ``name``/``state`` as text). A file that is empty,
+    not text, truncated (a last line without its newline, a row of another length) or holds a
+    non-number in a numeric column is a DeckError naming the file and line (exit code 2)."""
+    from ..errors import DeckError, Where
+
+    path = Path(path)
+
+    def bad(why: str, line: int = 0):
+        raise DeckError(f"{path} {why}", Where(str(path), line), expected="a complete CSV file as sphrun run "
+                                                                           "writes it")
+    try:
+        raw = path.read_bytes()
+    except OSError as exc:
+        bad(f"cannot be read: {exc.strerror or exc}")
+    if not raw.strip():
+        bad("is empty")
+    if b"\x00" in raw:
+        bad("is not text (it holds NUL bytes)")
+    try:
+        text = raw.decode("utf-8")
+    except UnicodeDecodeError as exc:
+        bad(f"is not UTF-8 text (byte {exc.start})")
+    if not text.endswith("\n"):
+        bad("is truncated: its last line has no end of line", text.count("\n") + 1)
+    try:
+        rows = list(csv.reader(text.splitlines()))
+    except csv.Error as exc:
+        bad(f"is not a CSV file: {exc}")
     head, data = rows[0], rows[1:]
+    if not data:
+        bad("has a header but no data rows (the run wrote no sample)", 1)
+    for no, r in enumerate(data, 2):
+        if len(r) != len(head):
+            bad(f"line {no} has {len(r)} fields, the header {len(head)} (a truncated or garbled row)", no)
     out = {}
     for k, name in enumerate(head):
         col = [r[k] for r in data]
+        if name in TEXT_COLUMNS:
+            out[name] = np.array(col)
+            continue
         try:
             out[name] = np.array([float(v) for v in col])
         except ValueError:
-            out[name] = np.array(col)
+            no = next(i for i, v in enumerate(col, 2) if not _is_float(v))
+            bad(f"line {no}, column {name!r}: {col[no - 2]!r} is not a number", no)
     return out
+
+
+def _is_float(v: str) -> bool:
+    try:
+        float(v)
+        return True
+    except ValueError:
+        return False
 
 
 def wall_force(run: str | Path, wall: int | None = None) -> tuple[np.ndarray, np.ndarray]:
@@ -126,7 +171,15 @@ def final_state(run: str | Path):
     import meshio
 
     files = sorted((Path(run) / "d3plot").glob("state_*.vtu"))
-    return meshio.read(files[-1]) if files else None
+    if not files:
+        return None
+    try:
+        return meshio.read(files[-1])
+    except Exception as exc:  # noqa: BLE001 - meshio raises many kinds on a garbled file
+        from ..errors import DeckError, Where
+
+        raise DeckError(f"{files[-1]} is not a readable VTU field state ({type(exc).__name__}: {str(exc)[:120]})",
+                        Where(str(files[-1])), expected="a field state as sphrun run writes it") from None
 
 
 def shape_metrics(mesh) -> dict:

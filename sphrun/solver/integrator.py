@@ -300,6 +300,10 @@ class Integrator:
             reason, message = "interrupted", f"interrupted at t = {st.t:.6e}, cycle {st.cycle}"
         except SolverError as exc:
             reason, message = "error", str(exc)
+        except OSError as exc:  # writing the outputs failed (a full disk, a read-only folder)
+            name = f" {exc.filename}" if getattr(exc, "filename", None) else ""
+            reason, message = "error", (f"writing the outputs failed at t = {st.t:.6e}, cycle {st.cycle}:{name} "
+                                        f"{exc.strerror or exc}")
         except Exception as exc:  # a bug: still close the outputs, then re-raise
             reason, message = "error", f"{type(exc).__name__}: {exc}"
             if writers is not None:

@@ -25,9 +25,10 @@ from pathlib import Path
 import yaml
 
 from .. import __version__
-from ..errors import DeckError, Where
+from ..errors import DeckError, SolverError, Where
 from ..post import compare as C
 from ..post import metrics
+from ..post.runinfo import run_info, unfinished
 
 ROOT = Path(__file__).resolve().parents[2]
 CASES = ROOT / "validation" / "cases"
@@ -53,8 +54,11 @@ def load_case(name_or_path: str) -> dict:
 
 
 def _finished(run_dir: Path) -> bool:
-    meta = run_dir / "run.json"
-    return meta.exists() and json.loads(meta.read_text()).get("stop_reason") in ("endtim", "endcyc")
+    try:
+        doc = run_info(run_dir)
+    except DeckError:  # a garbled run.json: run it again
+        return False
+    return doc is not None and unfinished(doc) is None
 
 
 def deck_of(case: dict, name: str, runs_dir: Path = RUNS) -> Path:
@@ -120,7 +124,10 @@ def store(case: dict, run_dirs: dict[str, Path]) -> list[Path]:
 def table(case: dict, run_dirs: dict[str, Path]) -> dict:
     q = case["quantities"]
     ref = case.get("reference")
-    if ref in run_dirs:
+    stopped = {name: why for name, d in run_dirs.items() if (why := unfinished(run_info(d)))}
+    if ref in stopped:  # an unfinished reference run gives no reference values
+        ref_label, ref_vals = C._label(run_dirs[ref]) + " [stopped early: no reference]", {}
+    elif ref in run_dirs:
         ref_label, ref_vals = C._label(run_dirs[ref]), metrics.run_metrics(run_dirs[ref])
     elif "reference_values" in case:
         ref_label, ref_vals = case.get("reference_label", "reference"), case["reference_values"]
@@ -130,13 +137,17 @@ def table(case: dict, run_dirs: dict[str, Path]) -> dict:
     for name, d in run_dirs.items():
         if name == ref:
             continue
+        if name in stopped:  # never a result: the row says so
+            rows.append({"run": C._label(d) + " [STOPPED EARLY]", "path": str(d), "values": {k: None for k in q},
+                         "error_pct": {k: None for k in q}, "stopped": stopped[name]})
+            continue
         vals = metrics.run_metrics(d)
         err = {k: (100.0 * (vals[k] - ref_vals[k]) / ref_vals[k]
                    if vals.get(k) is not None and ref_vals.get(k) else None) for k in q}
         rows.append({"run": C._label(d), "path": str(d), "values": {k: vals.get(k) for k in q},
                      "error_pct": err})
     return {"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
-            "rows": rows, "paper": C.paper_rows() if case.get("paper") else {}}
+            "rows": rows, "paper": C.paper_rows() if case.get("paper") else {}, "stopped": stopped}
 
 
 def verdicts(case: dict, tab: dict) -> list[str]:
@@ -144,7 +155,9 @@ def verdicts(case: dict, tab: dict) -> list[str]:
     for k, tol in (case.get("tolerances") or {}).items():
         for r in tab["rows"]:
             e = r["error_pct"].get(k)
-            if e is None:
+            if r.get("stopped"):
+                out.append(f"- {r['run']}: {k}: FAIL (the run stopped early)")
+            elif e is None:
                 out.append(f"- {r['run']}: {k} not available")
             else:
                 out.append(f"- {r['run']}: {k} error {e:+.2f} % (tolerance ±{tol} %): {'PASS' if abs(e) <= tol else 'FAIL'}")
@@ -242,6 +255,8 @@ def report(cases: list[dict], tables: list[dict], run_dirs: list[dict[str, Path]
         lines += [f"## {case.get('title', case['name'])}", ""]
         if case.get("description"):
             lines += [case["description"].strip(), ""]
+        for name, why in (tab.get("stopped") or {}).items():
+            lines += [f"**Run {name} stopped early: no result.** {why}.", ""]
         lines += [C.markdown(tab), ""]
         v = verdicts(case, tab)
         if v:
@@ -263,12 +278,22 @@ def report(cases: list[dict], tables: list[dict], run_dirs: list[dict[str, Path]
     return text
 
 
+class StoppedEarly(SolverError):
+    """Some validation run stopped early (exit code 3); the report was written and says which."""
+
+
 def validate(names: list[str] | None = None, reuse: bool = False, store_refs: bool = False, log=print) -> str:
+    """Run the cases and write the report; raises :class:`StoppedEarly` (exit 3) after writing it when
+    a run stopped early (its row says so, it is never stored as a reference)."""
     names = names or sorted(p.stem for p in CASES.glob("*.yaml"))
     cases = [load_case(n) for n in names]
     dirs = [run_case(c, reuse=reuse, log=log) for c in cases]
-    if store_refs:
-        for c, d in zip(cases, dirs):
-            store(c, d)
     tabs = [table(c, d) for c, d in zip(cases, dirs)]
-    return report(cases, tabs, dirs)
+    if store_refs:
+        for c, d, t in zip(cases, dirs, tabs):
+            store(c, {k: v for k, v in d.items() if k not in t["stopped"]})
+    text = report(cases, tabs, dirs)
+    early = [f"{c['name']}/{n}: {why}" for c, t in zip(cases, tabs) for n, why in t["stopped"].items()]
+    if early:
+        raise StoppedEarly(f"{len(early)} validation run(s) stopped early (the report says so): " + "; ".join(early))
+    return text
