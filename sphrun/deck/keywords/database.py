@@ -41,8 +41,11 @@ REGISTRY.add(Keyword("DATABASE_BINARY_D3PLOT", (
     effect="output"))
 
 REGISTRY.add(Keyword("DATABASE_BINARY_D3DUMP", (
-    card(F("DT", None, "for D3DUMP: cycles between restart dumps"), I("LCDT", None, "unused for D3DUMP"),
-         I("BEAM", 0, "unused"), I("NPLTC", None, "DT = ENDTIM/NPLTC"), I("PSETID", None, "unused"),
+    card(F("DT", None, "cycles between restart dumps (LS-DYNA's CYCL; a whole number, 0 = none)"),
+         I("LCDT", None, "unused for D3DUMP"),
+         I("BEAM", 0, "unused"), I("NPLTC", None, "not for D3DUMP (refused: give DT in cycles)"),
+         I("PSETID", None, "unused"),
          I("CID", None, "unused"), I("NSKIP", None, "MPP full-deck restart skip factor"), label="card 1"),
     card(I("IOOPT", 0, "unused for D3DUMP"), label="card 2", optional=True),
-), "Restart dumps (sphrun writes its own restart files into d3dump/).", G, effect="output"))
+), "Restart dumps every DT cycles: OUTDIR/d3dump/d3dump01 ... (sphrun's own format; the newest 3 kept; "
+   "sphrun run --restart continues one, docs/stops.md).", G, effect="output"))
