@@ -32,9 +32,17 @@ record or a flush in two; it stops the run right after the step's output (close:
 samples (a final sample when the state moved past the last one taken), flushes every buffer, writes
 the final field state, run.json (with ``stop_reason``, ``message``) and the run.log summary. Each of
 these is attempted on its own; failures are recorded in run.json ``writer_errors`` and run.log
-and printed as warnings. When the run itself finished (``endtim``/``endcyc``) the first failure is
-re-raised after everything else was written; for a run that already failed (``error``,
+and printed as warnings. When the run itself finished (``endtim``/``endcyc``) but its last records
+could not be written (a full disk), run.json records ``error`` ("the run reached its end ... but
+writing the outputs failed: ...") and the first failure is re-raised after everything else was
+written (the command line turns an OSError into exit 3); for a run that already failed (``error``,
 ``interrupted`` ...) close never raises, so it cannot mask the loop's exception.
+
+Restart dumps and sense switches: :meth:`Writers.requests` (called by the integrator at the end of
+every cycle) writes the ``*DATABASE_BINARY_D3DUMP`` dump when due and acts on a ``d3kil`` switch
+(:mod:`.switches`); :meth:`Writers.dump` writes a dump of the solver state it is given plus the
+writers' positions (:mod:`.d3dump`, :mod:`.positions`); :meth:`Writers.resume` puts a restarted
+run's writers back at a dump's positions, after which ``start`` appends instead of creating.
 
 Modules: :mod:`.history` (LS-DYNA ASCII + CSV, keyword reference §12), :mod:`.fields` (meshio VTU +
 ParaView .pvd), :mod:`.manifest` (run.json, run.log).
@@ -274,7 +282,8 @@ class Writers:
             attempt(h.name, h.flush)
         if self.fields is not None and state is not None and not self.fields.written(state):
             attempt("d3plot", self._write_fields, state)  # the final state
-        if first and stop_reason in FINISHED:  # the run reached its end, its outputs did not
+        reached_end = bool(first) and stop_reason in FINISHED
+        if reached_end:  # the run reached its end, its outputs did not
             stop_reason, message = "error", (f"the run reached its end ({message}) but writing the outputs "
                                              f"failed: {errors[0]}")
         wall = _time.perf_counter() - self._t0
@@ -299,12 +308,9 @@ class Writers:
             first.append(exc)
         for e in errors:
             _log.warn(f"output: {e}")
-        if first and doc.get("stop_reason") == "error" and self._finished_before_close(errors):
+        if reached_end:
             raise first[0]
         return doc
-
-    def _finished_before_close(self, errors) -> bool:
-        return bool(errors) and "the run reached its end" in (self.document or {}).get("message", "")
 
     # -- internals --------------------------------------------------------------------------------
     def _running(self, state, extra=()) -> None:

@@ -10,8 +10,10 @@ the ``--set`` overrides, the thread count, time and cycle.
 **Format** (sphrun's own; LS-DYNA's d3dump layout is not documented and not reproduced): a NumPy
 ``.npz`` archive (zip) written without pickles and read with ``allow_pickle=False``, so reading a
 dump never runs code from it. Entry ``header`` is UTF-8 JSON; the state's tree is JSON too
-(``tree``), with every array (and NumPy scalar) in an entry ``a<k>`` of its own and the few record
-types of the state by name (:data:`_TYPES`); anything else is refused when writing.
+(``tree``), with every array (and NumPy scalar) in an entry ``a<k>`` of its own and the record
+objects of the state (StepLimit, WallState, PartSums, the neighbour lists ...) by module and class
+name; only classes of sphrun's own modules are written and constructed (fields set, no code of
+the dump run), anything else is refused when writing and reading.
 
 **Naming and keeping** (as LS-DYNA's d3dump family): dumps are numbered ``d3dump01``, ``d3dump02``
 ... (two digits, more past 99), the next number one past the highest one in the folder; at most
@@ -42,14 +44,18 @@ KEEP = 3  # dumps kept in d3dump/ (the newest)
 _NAME = re.compile(r"^d3dump(\d{2,})$")
 
 
-def _types() -> dict:
-    from ..solver.state import PartSums, StepLimit, WallState
-    from ..sph.neighbours import HalfLists, NeighbourCache
+def _sphrun_class(module: str, name: str):
+    """A class of sphrun itself (the only kind a dump may construct: never one of another package)."""
+    import importlib
 
-    return {c.__name__: c for c in (PartSums, StepLimit, WallState, HalfLists, NeighbourCache)}
-
-
-_TYPES = ("PartSums", "StepLimit", "WallState", "HalfLists", "NeighbourCache")  # the record types a dump holds
+    if module != "sphrun" and not module.startswith("sphrun."):
+        raise ValueError(f"a dump names the class {module}.{name}, which is not sphrun's")
+    cls = importlib.import_module(module)
+    for part in name.split("."):
+        cls = getattr(cls, part, None)
+    if not isinstance(cls, type):
+        raise ValueError(f"a dump names {module}.{name}, which is no class of this sphrun")
+    return cls
 
 
 # --------------------------------------------------------------------------------------------------
@@ -67,15 +73,16 @@ def _encode(v, arrays: list):
         return {"__l" if isinstance(v, list) else "__t": [_encode(x, arrays) for x in v]}
     if isinstance(v, dict):
         return {"__d": [[_encode(k, arrays), _encode(x, arrays)] for k, x in v.items()]}
-    name = type(v).__name__
-    if name in _TYPES and type(v) is _types()[name]:
-        fields = vars(v) if not dataclasses.is_dataclass(v) else {f.name: getattr(v, f.name)
-                                                                   for f in dataclasses.fields(v)}
-        return {"__o": name, "fields": {k: _encode(x, arrays) for k, x in fields.items()}}
-    raise TypeError(f"a restart dump cannot hold a {type(v).__name__}")
+    cls = type(v)
+    if cls.__module__.startswith("sphrun.") and "<" not in cls.__qualname__ \
+            and (dataclasses.is_dataclass(v) or hasattr(v, "__dict__")):
+        fields = {f.name: getattr(v, f.name) for f in dataclasses.fields(v)} if dataclasses.is_dataclass(v) \
+            else vars(v)
+        return {"__o": [cls.__module__, cls.__qualname__], "fields": {k: _encode(x, arrays) for k, x in fields.items()}}
+    raise TypeError(f"a restart dump cannot hold a {cls.__module__}.{cls.__qualname__}")
 
 
-def _decode(v, arrays, types):
+def _decode(v, arrays):
     if not isinstance(v, dict):
         if isinstance(v, list):
             raise ValueError("bad tree")
@@ -86,14 +93,14 @@ def _decode(v, arrays, types):
     if "__f" in v:
         return float.fromhex(v["__f"])
     if "__l" in v:
-        return [_decode(x, arrays, types) for x in v["__l"]]
+        return [_decode(x, arrays) for x in v["__l"]]
     if "__t" in v:
-        return tuple(_decode(x, arrays, types) for x in v["__t"])
+        return tuple(_decode(x, arrays) for x in v["__t"])
     if "__d" in v:
-        return {_decode(k, arrays, types): _decode(x, arrays, types) for k, x in v["__d"]}
+        return {_decode(k, arrays): _decode(x, arrays) for k, x in v["__d"]}
     if "__o" in v:
-        cls = types[v["__o"]]
-        fields = {k: _decode(x, arrays, types) for k, x in v["fields"].items()}
+        cls = _sphrun_class(*v["__o"])
+        fields = {k: _decode(x, arrays) for k, x in v["fields"].items()}
         if dataclasses.is_dataclass(cls):
             return cls(**fields)
         obj = cls.__new__(cls)
@@ -130,9 +137,9 @@ def read_dump(path) -> tuple[dict, object]:
             if not isinstance(header, dict) or header.get("format") != FORMAT:
                 raise ValueError(f"format {header.get('format') if isinstance(header, dict) else None!r}")
             arrays = {k: z[k] for k in z.files if k.startswith("a")}
-            tree = _decode(json.loads(bytes(z["tree"]).decode("utf-8")), arrays, _types())
+            tree = _decode(json.loads(bytes(z["tree"]).decode("utf-8")), arrays)
     except (OSError, ValueError, KeyError, TypeError, zipfile.BadZipFile, EOFError, UnicodeDecodeError,
-            io.UnsupportedOperation) as exc:
+            io.UnsupportedOperation, ImportError, AttributeError) as exc:
         raise DeckError(f"restart file {p} is not a readable sphrun restart dump ({type(exc).__name__}: {exc})",
                         where, expected=f"a complete d3dump written by sphrun (format {FORMAT})") from None
     return header, tree

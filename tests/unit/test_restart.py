@@ -263,3 +263,32 @@ def test_sigint_then_restart_equals_the_straight_run(tmp_path):
     res = api.run(deck, None, sets + end, threads=2, restart=dumps[0])
     assert res.stop_reason == "endcyc" and res.cycles == stopped + 15
     assert_same_outputs(tmp_path / "straight", out)
+
+
+def test_a_guard_stop_leaves_a_dump_without_d3dump(tmp_path):
+    """TSSFAC 5 blows up: the energy guard stops the run and, with no D3DUMP card, a final dump is
+    still written (a state to inspect or continue with other settings is not lost)."""
+    res = api.run(DECKS / "taylor_bar.yaml", tmp_path / "o", CASES["sph"][1][:1] + ["CONTROL_TIMESTEP.TSSFAC=5"],
+                  threads=2, fields=False)
+    assert res.stop_reason == "energy"
+    (dump,) = (tmp_path / "o" / "d3dump").iterdir()
+    header, _ = d3dump.read_dump(dump)
+    assert header["cycle"] == res.cycles and header["why"] == "final dump: energy"
+    assert "d3dump/d3dump01" in json.loads((tmp_path / "o" / "run.json").read_text())["files"]
+
+
+def test_a_dump_naming_a_foreign_class_is_refused_without_running_it(tmp_path, capsys):
+    """A dump is read without pickles; one whose tree names a class outside sphrun (here os.system) is
+    refused as not a sphrun dump, nothing of it is called."""
+    import io
+
+    import numpy as np
+
+    bad = tmp_path / "d3dump01"
+    header = json.dumps({"format": d3dump.FORMAT, "sphrun_version": "x"}).encode()
+    tree = json.dumps({"__o": ["os", "system"], "fields": {}}).encode()
+    buf = io.BytesIO()
+    np.savez(buf, header=np.frombuffer(header, np.uint8), tree=np.frombuffer(tree, np.uint8))
+    bad.write_bytes(buf.getvalue())
+    code, err = _cli_restart(DECKS / "taylor_bar.yaml", bad, [], capsys, "-o", str(tmp_path / "o"))
+    assert code == 2 and "not sphrun's" in err and "Traceback" not in err
