@@ -57,6 +57,8 @@ CASES = {
     "fem": ("taylor_bar_fem.yaml", ["SPHRUN_SOLID_CYLINDER.NCORE=2", "SPHRUN_SOLID_CYLINDER.MRING=1",
                                     "SPHRUN_SOLID_CYLINDER.KLAYER=10", "DATABASE_BINARY_D3PLOT.DT=1.0e-6"]),
     "mixed": ("mixed.yaml", []),
+    "tl": ("taylor_bar.yaml", ["SPHRUN_SPH_CYLINDER.PITCH=2.0", "CONTROL_SPH.FORM=8",
+                               "DATABASE_BINARY_D3PLOT.DT=1.0e-6"]),  # total-Lagrangian body, its own state
 }
 
 
@@ -107,7 +109,7 @@ def assert_same_outputs(a: Path, b: Path) -> None:
     assert ja == jb
 
 
-@pytest.mark.parametrize("case", ["sph", "fem", "mixed"])
+@pytest.mark.parametrize("case", ["sph", "fem", "mixed", "tl"])
 def test_stopped_by_sw1_and_restarted_equals_one_straight_run(tmp_path, monkeypatch, case):
     monkeypatch.setattr(switches, "POLL_S", 0.0)
     deck = _deck(tmp_path, CASES[case][0])

@@ -225,9 +225,10 @@ def test_validate_reports_a_run_that_stopped_early(tmp_path, monkeypatch, capsys
                               "fields": False}},
         "reference": "ok", "quantities": ["energy_ratio"], "tolerances": {"energy_ratio": 1}}))
     run_case, report = V.run_case, V.report
+    monkeypatch.setattr(V, "CASES", tmp_path)
     monkeypatch.setattr(V, "run_case", lambda c, reuse=False, log=print: run_case(c, tmp_path / "runs", reuse, log))
-    monkeypatch.setattr(V, "report", lambda *a: report(*a, path=tmp_path / "report.md"))
-    code, err = _cli(capsys, "validate", case)
+    monkeypatch.setattr(V, "report", lambda *a, **kw: report(*a, **{**kw, "path": tmp_path / "report.md"}))
+    code, err = _cli(capsys, "validate", "tiny")
     assert code == 3 and "stopped early" in err and "tiny/unstable" in err
     text = (tmp_path / "report.md").read_text()
     assert "Run unstable stopped early: no result.** the run stopped early: energy at" in text
