@@ -108,6 +108,8 @@ def _call(args: list[str]) -> tuple[int | None, str, str | None]:
             code = main(args)
     except BaseException:  # noqa: BLE001 - the point: anything escaping the command line
         return None, err.getvalue(), traceback.format_exc()
+    finally:
+        log.reset()  # warnings echo again (as without the harness)
     return code, err.getvalue(), None
 
 

@@ -17,6 +17,8 @@ SETS = ["SPHRUN_SPH_CYLINDER.PITCH=2.0", "CONTROL_TERMINATION.ENDCYC=12"]
 @pytest.fixture(autouse=True)
 def poll_every_cycle(monkeypatch):
     monkeypatch.setattr(switches, "POLL_S", 0.0)
+    yield
+    log.reset()  # the tests that collect warnings silently must not silence the next tests
 
 
 def _run(out: Path, content, at=5, sets=(), **kw):
