@@ -137,18 +137,15 @@ def _print_check(rep: dict) -> None:
 @click.option("--overwrite", is_flag=True,
               help="Replace a previous run's files in OUTDIR (only those its run.json lists; anything else "
                    "there makes the run refuse to start, deleting nothing).")
-@click.option("--restart", type=click.Path(dir_okay=False), default=None, help="Continue from a d3dump restart file.")
+@click.option("--restart", type=click.Path(dir_okay=False), default=None, help="Continue a run in place from one of its restart dumps (OUTDIR/d3dump/d3dumpNN); "
+                   "default OUTDIR: the folder holding that d3dump/.")
 @click.option("--lenient", is_flag=True, help="Warn instead of failing on physics sphrun does not implement.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
 def run_cmd(deck, outdir, sets, params, endtim, threads, no_fields, overwrite, restart, lenient, quiet):
     """Run a deck to its termination time; writes LS-DYNA-style histories, fields and run.json."""
     from .. import api
-    from ..errors import DeckError, Where
     from ..solver.integrator import STOP_EXIT
 
-    if restart:
-        raise DeckError("--restart is not implemented yet", Where("--restart"),
-                        expected="a fresh run (restart dumps are a later feature)")
     con = console_out() if not quiet else None
     progress = None
     if con is not None and sys.stderr.isatty():
@@ -175,18 +172,19 @@ def run_cmd(deck, outdir, sets, params, endtim, threads, no_fields, overwrite, r
     if progress is not None:
         with progress:
             task = progress.add_task("run", total=None, t="0", cycle=0, dt="-", ratio="1.0000")
-            res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, observer, lenient)
+            res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, observer, lenient,
+                       restart)
     else:
-        res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, None, lenient)
+        res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, None, lenient, restart)
     _print_run(res, con)
     code = STOP_EXIT.get(res.stop_reason, 3)
     if code:
         raise SystemExit(code)
 
 
-def _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, observer, lenient):
+def _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, observer, lenient, restart):
     return api.run(deck, outdir, list(sets), _params(params), endtim, threads, not no_fields, overwrite,
-                   observer, lenient, command=" ".join(sys.argv))
+                   observer, lenient, command=" ".join(sys.argv), restart=restart)
 
 
 def _print_run(res, con) -> None:
@@ -217,13 +215,16 @@ def _print_run(res, con) -> None:
 @click.option("--paper", is_flag=True, help="Add the seed paper's LS-DYNA values as separate, labelled rows.")
 @click.option("--format", "fmt", type=click.Choice(["table", "markdown", "csv", "json"]), default="table")
 @click.option("--quantity", "quantities", multiple=True, help="Quantities to compare (default: the paper's four).")
-def compare_cmd(runs, ref, paper, fmt, quantities):
+@click.option("--partial", is_flag=True,
+              help="Compare runs that did not finish (stopped early, or killed) too, with a warning; "
+                   "by default such a run is refused.")
+def compare_cmd(runs, ref, paper, fmt, quantities, partial):
     """Error table of runs against a reference, in the shape of the seed paper's Tables 1-2."""
     import json
 
     from ..post import compare as C
 
-    table = C.compare(list(runs), ref, list(quantities) or None, paper)
+    table = C.compare(list(runs), ref, list(quantities) or None, paper, partial=partial)
     if fmt == "json":
         click.echo(json.dumps(C.json_rows(table), indent=2))
     elif fmt == "markdown":
@@ -313,6 +314,11 @@ def _main(argv: list[str] | None) -> int:
     except click.ClickException as err:
         err.show()
         return 2
+    except OSError as err:  # the machine, not the input: a full disk, a folder that became read-only
+        name = f" {err.filename}:" if getattr(err, "filename", None) else ""
+        click.echo(f"error:{name} {err.strerror or err} (sphrun could not write its outputs; what was written "
+                   "before stays in place, run.json says how far the run got)", err=True)
+        return 3
     except SystemExit as exc:  # run: the stop reason's exit code
         return int(exc.code or 0)
     return 0
