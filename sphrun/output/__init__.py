@@ -192,7 +192,7 @@ class Writers:
         for h in self.histories:
             attempt(h.name, h.flush)
         if self.fields is not None and state is not None and not self.fields.written(state):
-            attempt("d3plot", self._write_fields, state)  # the final state
+            attempt("fields", self._write_fields, state)  # the final state
         wall = _time.perf_counter() - self._t0
         new_warn = _log.messages()[self._nwarn:]
         if new_warn:
@@ -251,7 +251,7 @@ class Writers:
         if self.fields is None:
             outs.append("field states: none (fields disabled)")
         elif self.field_cadence.active:
-            outs.append(f"field states every {self.field_cadence.dt:g} and at the end (d3plot.pvd)")
+            outs.append(f"field states every {self.field_cadence.dt:g} and at the end (fields.pvd)")
         else:
             outs.append("field states: the final state only (no DATABASE_BINARY_D3PLOT)")
         rl.section("outputs", outs + self._notes)

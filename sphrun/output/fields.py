@@ -1,8 +1,7 @@
-"""Field states for ParaView: ``d3plot/state_0000.vtu``, ``state_0001.vtu`` ... and ``d3plot.pvd``.
+"""Field states for ParaView: ``fields/state_0000.vtu``, ``state_0001.vtu`` ... and ``fields.pvd``.
 
-LS-DYNA's binary d3plot is out of scope (keyword reference §10, *DATABASE_BINARY_D3PLOT); sphrun
-writes VTK XML unstructured grids through meshio (its default binary XML, zlib-compressed) at the
-same times: one state at t = 0 and then at the d3plot DT cadence (the first step with
+At the times of *DATABASE_BINARY_D3PLOT sphrun writes VTK XML unstructured grids through meshio
+(its default binary XML, zlib-compressed): one state at t = 0 and then at the d3plot DT cadence (the first step with
 t ≥ k·DT, as the histories), and always one final state when the writers close, also when d3plot
 was not requested (then it is the only state). The final state is numbered after the others, so
 ParaView sees it as the last member of the series; it is not repeated when the last cadence state
@@ -24,7 +23,7 @@ Cell data (when the model has hexahedra): ``pressure``, ``von_mises``, ``plastic
 ``density``, ``part_id``, ``active`` of the elements; the vertex block (if any) carries the same
 quantities of its particles, so every cell array covers every cell.
 
-Each VTU is written to a temporary name in ``d3plot/`` and renamed; ``d3plot.pvd`` (a ParaView
+Each VTU is written to a temporary name in ``fields/`` and renamed; ``fields.pvd`` (a ParaView
 collection, one ``<DataSet timestep=... file=...>`` per state, times in full precision) is
 rewritten atomically after every state.
 """
@@ -41,8 +40,8 @@ from .history import von_mises
 from ..fileio import atomic_write
 from .manifest import atomic_text
 
-FIELD_DIR = "d3plot"
-PVD_NAME = "d3plot.pvd"
+FIELD_DIR = "fields"
+PVD_NAME = "fields.pvd"
 
 
 def _arr(a, shape, fill=np.nan, dtype=float) -> np.ndarray:

@@ -125,8 +125,8 @@ def final_state(run: str | Path):
     """The last field state (meshio Mesh) of a run, or None."""
     import meshio
 
-    files = sorted((Path(run) / "d3plot").glob("state_*.vtu"))
-    return meshio.read(files[-1]) if files else None
+    states = field_states(run)
+    return meshio.read(states[-1][1]) if states else None
 
 
 def shape_metrics(mesh) -> dict:
@@ -215,11 +215,13 @@ def mesh_clumping(mesh, margin=0.0) -> dict:
 
 
 def field_states(run: str | Path) -> list[tuple[float, Path]]:
-    """(time, file) of every field state of a run, from ``d3plot.pvd``, in time order."""
+    """(time, file) of every field state of a run, from ``fields.pvd``, in time order."""
     import re
 
+    from ..output.fields import PVD_NAME
+
     run = Path(run)
-    pvd = run / "d3plot.pvd"
+    pvd = run / PVD_NAME
     if not pvd.exists():
         return []
     states = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())

@@ -274,7 +274,7 @@ def test_elastic_bar_fem_contact_time_and_rebound(elastic_fem):
 def test_elastic_bar_fem_outputs_as_for_sph(elastic_fem):
     res, out = elastic_fem
     for name in ("glstat", "glstat.csv", "nodout", "nodout.csv", "rwforc", "rwforc.csv", "matsum", "matsum.csv",
-                 "run.json", "run.log", "d3plot.pvd"):
+                 "run.json", "run.log", "fields.pvd"):
         assert (out / name).exists(), name
     meta = json.loads((out / "run.json").read_text())
     assert meta["stop_reason"] == "endtim" and meta["particles"] == 0 and meta["elements"] == 6400
@@ -285,7 +285,7 @@ def test_elastic_bar_fem_outputs_as_for_sph(elastic_fem):
     assert np.all(ms["hgeng"] >= 0) and ms["mass"][0] == pytest.approx(EB_RHO * math.pi * EB_R ** 2 * EB_L, rel=1e-12)
     import meshio
 
-    mesh = meshio.read(out / "d3plot" / "state_0000.vtu")
+    mesh = meshio.read(out / "fields" / "state_0000.vtu")
     assert [c.type for c in mesh.cells] == ["hexahedron"] and len(mesh.cells[0].data) == 6400
     assert set(mesh.cell_data) >= {"pressure", "von_mises", "plastic_strain", "density"}
     log = (out / "run.log").read_text()

@@ -86,27 +86,27 @@ def test_overwrite_replaces_a_previous_run_cleanly(box, tmp_path):
     out = tmp_path / "out"
     assert run_cli(box, "-o", out) == 0
     first = json.loads((out / "run.json").read_text())
-    assert "d3plot/state_0000.vtu" in first["files"] and (out / "d3plot").is_dir()
+    assert "fields/state_0000.vtu" in first["files"] and (out / "fields").is_dir()
     (out / ".run.json.k2x9q0ab.tmp").write_text("{")  # what a kill -9 during an atomic write leaves
     assert run_cli(box, "-o", out, "--overwrite", "--no-fields", "--set", "CONTROL_TERMINATION.ENDCYC=1") == 0
     doc = json.loads((out / "run.json").read_text())
     assert doc["cycles"] == 1
     # exactly the new run's files: the old field states, their folder and the temporary file are gone
     assert sorted(tree(out)) == doc["files"]
-    assert not (out / "d3plot").exists() and not (out / LOCK_NAME).exists()
+    assert not (out / "fields").exists() and not (out / LOCK_NAME).exists()
 
 
 def test_overwrite_refuses_a_previous_run_plus_a_foreign_file(box, tmp_path, capsys):
     out = tmp_path / "out"
     assert run_cli(box, "-o", out) == 0
     (out / "notes.txt").write_text("my notes\n")
-    (out / "d3plot" / "mine.vtu").write_text("not sphrun's\n")
+    (out / "fields" / "mine.vtu").write_text("not sphrun's\n")
     before = tree(out)
     capsys.readouterr()
     assert run_cli(box, "-o", out, "--overwrite") == 2
     err = capsys.readouterr().err
     assert tree(out) == before  # the previous run's files are not touched either
-    assert "notes.txt" in err and "d3plot/mine.vtu" in err and "Traceback" not in err
+    assert "notes.txt" in err and "fields/mine.vtu" in err and "Traceback" not in err
 
 
 def test_overwrite_refuses_a_non_empty_folder_without_run_json(box, tmp_path, capsys):

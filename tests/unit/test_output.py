@@ -369,7 +369,7 @@ def test_cadence_first_step_at_or_after_each_output_time(mixed, tmp_path):
     assert want[1:] == [4 * 3e-7, 7 * 3e-7, 10 * 3e-7, 14 * 3e-7, 17 * 3e-7, 20 * 3e-7]
     assert times == want  # the last one (t = 6e-6) is also the final state: not repeated at close
     # d3plot at 2e-6: t = 0, 2.1e-6, 4.2e-6, 6e-6 (that last one is the final state too)
-    root = ET.parse(tmp_path / "d3plot.pvd").getroot()
+    root = ET.parse(tmp_path / "fields.pvd").getroot()
     assert [float(d.get("timestep")) for d in root.iter("DataSet")] == [0.0, 7 * 3e-7, 14 * 3e-7, 20 * 3e-7]
 
 
@@ -435,7 +435,7 @@ def test_interrupt_in_finally(mixed, tmp_path):
             w.close(st2, "interrupted", "Ctrl-C")
     doc = json.loads((tmp_path / "run.json").read_text())
     assert doc["stop_reason"] == "interrupted" and doc["cycles"] == 1
-    assert "d3plot/state_0001.vtu" in doc["files"]
+    assert "fields/state_0001.vtu" in doc["files"]
     assert "end of run" in (tmp_path / "run.log").read_text()
 
 
@@ -452,11 +452,11 @@ def test_writer_errors_recorded_not_masking(mixed, tmp_path):
     w = Writers(mixed, tmp_path, INFO, fields=True)
     st = make_state(mixed)
     w.start(st)
-    (tmp_path / "d3plot").rename(tmp_path / "moved")
-    (tmp_path / "d3plot").write_text("not a directory")
+    (tmp_path / "fields").rename(tmp_path / "moved")
+    (tmp_path / "fields").write_text("not a directory")
     st2 = make_state(mixed, 3e-7, 1, seed=1)
     doc = w.close(st2, "error", "boom")  # a failed run: close records, never raises
-    assert doc["writer_errors"] and doc["writer_errors"][0].startswith("d3plot:")
+    assert doc["writer_errors"] and doc["writer_errors"][0].startswith("fields:")
     assert json.loads((tmp_path / "run.json").read_text())["writer_errors"]
     _, rows = read_csv(tmp_path / "glstat.csv")
     assert int(rows[-1][-1]) == 1  # the histories were still finished
@@ -464,8 +464,8 @@ def test_writer_errors_recorded_not_masking(mixed, tmp_path):
     out2 = tmp_path / "b"
     w2 = Writers(mixed, out2, INFO)
     w2.start(st)
-    (out2 / "d3plot").rename(out2 / "moved")
-    (out2 / "d3plot").write_text("not a directory")
+    (out2 / "fields").rename(out2 / "moved")
+    (out2 / "fields").write_text("not a directory")
     with pytest.raises(OSError):
         w2.close(st2, "endtim")  # a finished run must not hide a lost output
     assert json.loads((out2 / "run.json").read_text())["stop_reason"] == "endtim"
@@ -481,11 +481,11 @@ HEX_CELL = {"pressure", "von_mises", "plastic_strain", "density", "part_id"}
 
 def test_vtu_mixed_and_pvd(mixed, tmp_path):
     _, states, doc = run_steps(mixed, tmp_path, n_steps=8)
-    root = ET.parse(tmp_path / "d3plot.pvd").getroot()
+    root = ET.parse(tmp_path / "fields.pvd").getroot()
     assert root.get("type") == "Collection"
     ds = list(root.iter("DataSet"))
     files = [d.get("file") for d in ds]
-    assert files == [f"d3plot/state_{k:04d}.vtu" for k in range(len(ds))]
+    assert files == [f"fields/state_{k:04d}.vtu" for k in range(len(ds))]
     assert [float(d.get("timestep")) for d in ds] == [0.0, 7 * 3e-7, 8 * 3e-7]
     assert set(files) <= set(doc["files"])
     n, m, e = len(mixed.particles), len(mixed.nodes), len(mixed.hexes)
@@ -505,7 +505,7 @@ def test_vtu_mixed_and_pvd(mixed, tmp_path):
     np.testing.assert_allclose(mesh.cell_data["von_mises"][1][0],
                                math.sqrt(1.5 * np.sum((last.hs[0] - np.trace(last.hs[0]) / 3 * np.eye(3)) ** 2)))
     assert set(mesh.cell_data["part_id"][1]) == {2} and set(mesh.point_data["part_id"][:n]) == {1}
-    assert not list((tmp_path / "d3plot").glob(".*tmp"))
+    assert not list((tmp_path / "fields").glob(".*tmp"))
 
 
 def test_vtu_hexahedra(fem, tmp_path):
@@ -513,13 +513,13 @@ def test_vtu_hexahedra(fem, tmp_path):
     st = make_state(fem)
     w.start(st)
     w.close(st, "endtim")
-    mesh = meshio.read(tmp_path / "d3plot" / "state_0000.vtu")
+    mesh = meshio.read(tmp_path / "fields" / "state_0000.vtu")
     assert [c.type for c in mesh.cells] == ["hexahedron"]
     assert np.array_equal(mesh.cells[0].data, fem.hexes.nodes)
     assert {"displacement", "velocity"} <= set(mesh.point_data)
     assert HEX_CELL <= set(mesh.cell_data)
     # the final state equals the t = 0 state here: not written twice
-    assert len(list(ET.parse(tmp_path / "d3plot.pvd").getroot().iter("DataSet"))) == 1
+    assert len(list(ET.parse(tmp_path / "fields.pvd").getroot().iter("DataSet"))) == 1
     # node outputs read the FEM arrays
     _, rows = read_csv(tmp_path / "nodout.csv")
     h = fem.outputs.history[0]
@@ -537,9 +537,9 @@ def test_only_requested_files_and_final_field_state(elastic, tmp_path):
         assert (tmp_path / name).exists() and (tmp_path / f"{name}.csv").exists()
     for name in ("matsum", "sphout", "matsum.csv", "sphout.csv"):
         assert not (tmp_path / name).exists()
-    ds = list(ET.parse(tmp_path / "d3plot.pvd").getroot().iter("DataSet"))
-    assert [d.get("file") for d in ds] == ["d3plot/state_0000.vtu"] and float(ds[0].get("timestep")) == 6e-8
-    mesh = meshio.read(tmp_path / "d3plot/state_0000.vtu")
+    ds = list(ET.parse(tmp_path / "fields.pvd").getroot().iter("DataSet"))
+    assert [d.get("file") for d in ds] == ["fields/state_0000.vtu"] and float(ds[0].get("timestep")) == 6e-8
+    mesh = meshio.read(tmp_path / "fields/state_0000.vtu")
     assert [c.type for c in mesh.cells] == ["vertex"] and SPH_POINT <= set(mesh.point_data)
     assert doc["stop_reason"] == "endcyc"
 
@@ -549,8 +549,8 @@ def test_no_fields(elastic, tmp_path):
     st = make_state(elastic)
     w.start(st)
     doc = w.close(st, "endtim")
-    assert not (tmp_path / "d3plot.pvd").exists() and not (tmp_path / "d3plot").exists()
-    assert not any(f.startswith("d3plot") for f in doc["files"])
+    assert not (tmp_path / "fields.pvd").exists() and not (tmp_path / "fields").exists()
+    assert not any(f.startswith(("fields", "d3plot")) for f in doc["files"])
 
 
 # ----------------------------------------------------------------------------------------------------
@@ -578,8 +578,8 @@ def test_run_json_and_log(mixed, tmp_path):
     assert (doc["particles"], doc["nodes"], doc["elements"]) == (len(mixed.particles), len(mixed.nodes),
                                                                  len(mixed.hexes))
     assert doc["wall_s"] > 0 and doc["particle_steps_per_s"] > 0
-    for f in ("glstat", "glstat.csv", "nodout.csv", "rwforc.csv", "matsum.csv", "sphout.csv", "d3plot.pvd",
-              "d3plot/state_0000.vtu", "run.json", "run.log"):
+    for f in ("glstat", "glstat.csv", "nodout.csv", "rwforc.csv", "matsum.csv", "sphout.csv", "fields.pvd",
+              "fields/state_0000.vtu", "run.json", "run.log"):
         assert f in doc["files"]
     assert all((tmp_path / f).exists() for f in doc["files"])
     log = (tmp_path / "run.log").read_text()

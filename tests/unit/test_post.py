@@ -37,7 +37,7 @@ def test_lsdyna_nodout_reader_reads_what_sphrun_wrote(short_run):
 def test_shape_metrics_initial_state(short_run):
     import meshio
 
-    first = meshio.read(sorted((short_run / "d3plot").glob("state_*.vtu"))[0])
+    first = meshio.read(sorted((short_run / "fields").glob("state_*.vtu"))[0])
     m = metrics.shape_metrics(first)
     assert m["final_length"] == pytest.approx(50.0, abs=1e-9)  # 0.5..49.5 centres +- half a spacing
     # outer surface of the cell-centred lattice: largest centre radius inside R = 5, plus half a pitch

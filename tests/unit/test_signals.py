@@ -244,6 +244,6 @@ def test_run_json_follows_the_run(tmp_path):
         assert doc["cycles"] == it.state.cycle and doc["time"] == it.state.t
         rows = glstat_rows(tmp_path)
         assert float(rows[-1]["time"]) == it.state.t  # flushed before run.json says so
-    states = sorted(f for f in doc["files"] if f.startswith("d3plot/"))
+    states = sorted(f for f in doc["files"] if f.startswith("fields/"))
     assert states and all((tmp_path / f).exists() for f in states)
     w.close(it.state, "endtim")
