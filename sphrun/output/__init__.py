@@ -48,6 +48,7 @@ from pathlib import Path
 
 from .. import log as _log
 from .. import signals as _signals
+from .d3plot import D3plotWriter
 from .fields import FieldWriter
 from .history import CHUNK, FLUSH_S, Cadence, make_histories
 from .manifest import FINISHED, Manifest, RunLog, now_iso, start_lines, summary_lines
@@ -67,6 +68,8 @@ class Writers:
         self.fields_enabled = bool(fields)
         self.histories, self._notes = make_histories(model, self.outdir, chunk, flush_s)
         self.fields = FieldWriter(model, self.outdir) if self.fields_enabled else None
+        # the LS-DYNA binary family at the same times, when the deck asks for it (*DATABASE_BINARY_D3PLOT)
+        self.d3plot = D3plotWriter(model, self.outdir) if self.fields_enabled and model.outputs.d3plot > 0 else None
         self.field_cadence = Cadence(model.outputs.d3plot if self.fields_enabled else 0.0)
         self.manifest = Manifest(model, self.outdir, self.info)
         self.runlog = RunLog(self.outdir)
@@ -100,6 +103,8 @@ class Writers:
         paths = [p for h in self.histories for p in h.files()]
         if self.fields is not None:
             paths += self.fields.files()
+        if self.d3plot is not None:
+            paths += self.d3plot.files()
         if self.manifest.path.exists():
             paths.append(self.manifest.path)
         if self.runlog.opened:
@@ -231,8 +236,13 @@ class Writers:
         self._progress_at = _time.monotonic()
 
     def _write_fields(self, state) -> None:
-        self._running(state, self.fields.next_files())  # listed before the file exists
-        self.fields.write(state)
+        planned = self.fields.next_files() + (self.d3plot.next_files() if self.d3plot is not None else [])
+        self._running(state, planned)  # listed before the file exists
+        try:
+            self.fields.write(state)
+        finally:  # one lost format does not cost the other its state
+            if self.d3plot is not None:
+                self.d3plot.write(state)
 
     def _update_next(self) -> None:
         times = [h.cadence.next_time for h in self.histories]
@@ -251,7 +261,8 @@ class Writers:
         if self.fields is None:
             outs.append("field states: none (fields disabled)")
         elif self.field_cadence.active:
-            outs.append(f"field states every {self.field_cadence.dt:g} and at the end (fields.pvd)")
+            outs.append(f"field states every {self.field_cadence.dt:g} and at the end (fields.pvd; "
+                        "LS-DYNA binary d3plot, d3plot01 ... at the same times)")
         else:
             outs.append("field states: the final state only (no DATABASE_BINARY_D3PLOT)")
         rl.section("outputs", outs + self._notes)

@@ -1,7 +1,8 @@
 """Field states for ParaView: ``fields/state_0000.vtu``, ``state_0001.vtu`` ... and ``fields.pvd``.
 
 At the times of *DATABASE_BINARY_D3PLOT sphrun writes VTK XML unstructured grids through meshio
-(its default binary XML, zlib-compressed): one state at t = 0 and then at the d3plot DT cadence (the first step with
+(its default binary XML, zlib-compressed), beside the LS-DYNA binary d3plot family of the same
+states (:mod:`.d3plot`, only when the deck has the card): one state at t = 0 and then at the d3plot DT cadence (the first step with
 t ≥ k·DT, as the histories), and always one final state when the writers close, also when d3plot
 was not requested (then it is the only state). The final state is numbered after the others, so
 ParaView sees it as the last member of the series; it is not repeated when the last cadence state

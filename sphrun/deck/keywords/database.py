@@ -37,7 +37,7 @@ REGISTRY.add(Keyword("DATABASE_BINARY_D3PLOT", (
          F("CUTOFF", None, "filter cut-off frequency"), F("WINDOW", None, "filter window"),
          I("TYPE", 0, "0 no filter, 1 Butterworth, 2 two-pass", choices=(0, 1, 2)), I("PSET", 0, "part set filtered"),
          label="card 2", optional=True),
-), "Field states (sphrun writes ParaView VTU files fields/state_NNNN.vtu + fields.pvd at these times).", G,
+), "Field states at these times: the LS-DYNA binary d3plot family (d3plot, d3plot01 ...) and ParaView VTU files (fields/state_NNNN.vtu + fields.pvd).", G,
     effect="output"))
 
 REGISTRY.add(Keyword("DATABASE_BINARY_D3DUMP", (
