@@ -7,6 +7,7 @@ print to stdout or exit.
 from __future__ import annotations
 
 import os
+from collections.abc import Mapping
 
 from . import signals
 from .deck import Deck, load_deck, save_deck
@@ -165,3 +166,40 @@ def _escaped(exc: BaseException, state) -> str:
         where = f"t = {state.t:.6e}, cycle {state.cycle}" if state is not None else "before the first cycle"
         return f"interrupted at {where}"
     return str(exc) if isinstance(exc, SphrunError) else f"{type(exc).__name__}: {exc}"
+
+
+# -- the notebook API (sphrun.run, sphrun.open_run, sphrun.check, sphrun.compare) ----------------------
+def set_list(sets=None) -> list[str]:
+    """``--set`` strings from a mapping ``{"CONTROL_SPH.FORM": 1}`` or an iterable of ``"KEY=V"`` strings."""
+    if sets is None:
+        return []
+    if isinstance(sets, str):
+        return [sets]
+    if isinstance(sets, Mapping):
+        return [f"{k}={v if isinstance(v, str) else repr(v)}" for k, v in sets.items()]
+    return [str(s) for s in sets]
+
+
+def run_result(deck: str | os.PathLike, set=None, endtim: float | None = None,
+               outdir: str | os.PathLike | None = None, **options):
+    """Run a deck and return its folder as a :class:`sphrun.post.result.Result` (``sphrun.run``).
+
+    ``set`` is a mapping ``{"CARD.FIELD": value}`` (or a list of ``"CARD.FIELD=V"``), ``endtim`` the
+    termination time, ``outdir`` the output folder (default ``<deck stem>.out/`` in the current
+    directory, as the command line); ``options`` are those of :func:`run` (``params``, ``threads``,
+    ``fields``, ``overwrite``, ``lenient``, ``observer``). The result's ``solver`` is the RunResult.
+    """
+    from .post.result import Result
+
+    res = run(deck, outdir, set_list(set), endtim=endtim, **options)
+    return Result(res.outdir, solver=res)
+
+
+def compare_frame(runs, ref: str, quantities: list[str] | None = None, paper: bool = False):
+    """``sphrun compare`` as a pandas DataFrame: rows ``run, quantity, value, ref_value, error_pct``."""
+    import pandas as pd
+
+    from .post.compare import compare, json_rows
+
+    runs = [runs] if isinstance(runs, (str, os.PathLike)) else list(runs)
+    return pd.DataFrame(json_rows(compare([str(r) for r in runs], str(ref), quantities, paper)))
