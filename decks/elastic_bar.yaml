@@ -6,6 +6,7 @@
 # 0.5 mm (100 particles along the bar; the cross-section size does not matter with the four symmetry
 # planes). At 1 mm pitch FORM 0 gives a rebound of 0.965 v; at 0.5 mm 0.979 v (see docs/verification.md).
 TITLE: elastic square bar, 1 m/s onto a rigid wall, symmetry planes on the side faces
+CONTROL_UNITS: {LENGTH: mm, TIME: sec, MASS: mtrc_ton, TEMP: k}   # reported as given; sphrun converts nothing
 CONTROL_TERMINATION: {ENDTIM: 3.0e-5}
 CONTROL_TIMESTEP: {TSSFAC: 0.9}
 CONTROL_SPH: {NCBS: 1, FORM: 0}

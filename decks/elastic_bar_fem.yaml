@@ -14,6 +14,7 @@
 # LS-DYNA defaults Q1 1.5, Q2 0.06 the rebound is 0.974 v (KLAYER 100) and 0.965 v (KLAYER 40).
 # Units: mm, s, tonne, N, MPa. Impact face on the wall plane x = 0 at t = 0 (no gap).
 TITLE: elastic cylinder (nu = 0), 1 m/s onto a rigid wall, FEM 6400 hexahedra
+CONTROL_UNITS: {LENGTH: mm, TIME: sec, MASS: mtrc_ton, TEMP: k}   # reported as given; sphrun converts nothing
 CONTROL_TERMINATION: {ENDTIM: 3.0e-5}
 CONTROL_TIMESTEP: {TSSFAC: 0.9}
 CONTROL_BULK_VISCOSITY: {Q1: 0.0, Q2: 0.0}

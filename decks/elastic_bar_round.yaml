@@ -11,6 +11,7 @@
 # (strain 2e-4) is linear; contact time = half-plateau-force definition of sphrun.post.metrics.contact.
 # Contact time of every FORM: docs/formulations.md.
 TITLE: free round elastic bar, nu = 0, 1 m/s onto a rigid wall
+CONTROL_UNITS: {LENGTH: mm, TIME: sec, MASS: mtrc_ton, TEMP: k}   # reported as given; sphrun converts nothing
 CONTROL_TERMINATION: {ENDTIM: 3.0e-5}
 CONTROL_TIMESTEP: {TSSFAC: 0.9}
 CONTROL_SPH: {NCBS: 1, FORM: 1}

@@ -4,6 +4,9 @@ $ written by sphrun
 Taylor bar, 1018 steel, 200 m/s, SPH 4000 particles (Nastasescu & Gavrila 2011)
 *INCLUDE
 materials/steel_1018.k
+*CONTROL_UNITS
+$#  length      time      mass      temp
+        mm       sec  mtrc_ton         k
 *CONTROL_TERMINATION
 $#  endtim    endcyc     dtmin    endeng    endmas     nosol
      0.003         0       0.0       0.0     1.0e8         0

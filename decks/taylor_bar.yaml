@@ -3,6 +3,7 @@
 # Units: mm, s, tonne, N, MPa. The bar lies along +x from x = 0 (impact face, on the wall) to x = 50.
 TITLE: Taylor bar, 1018 steel, 200 m/s, SPH 4000 particles (Nastasescu & Gavrila 2011)
 INCLUDE: [materials/steel_1018.k]
+CONTROL_UNITS: {LENGTH: mm, TIME: sec, MASS: mtrc_ton, TEMP: k}   # reported as given; sphrun converts nothing
 CONTROL_TERMINATION: {ENDTIM: 3.0e-3}
 CONTROL_TIMESTEP: {TSSFAC: 0.9}
 CONTROL_SPH: {NCBS: 1, FORM: 0}            # LS-DYNA defaults; FORM is varied in the paper's Table 2

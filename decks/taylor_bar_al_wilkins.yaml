@@ -5,6 +5,7 @@
 # Y 0.29 GPa (MAT_003 with ETAN = 0, no rate effects). Units mm, s, tonne, N, MPa.
 # Pitch L0/60 = 0.39117 mm (60 layers, about 9.7 particles per radius).
 TITLE: Wilkins-Guinan Taylor test, 6061-T6 aluminium, 373 m/s
+CONTROL_UNITS: {LENGTH: mm, TIME: sec, MASS: mtrc_ton, TEMP: k}   # reported as given; sphrun converts nothing
 CONTROL_TERMINATION: {ENDTIM: 8.0e-5}
 CONTROL_SPH: {FORM: 0}
 SECTION_SPH: {SECID: 1, CSLH: 1.2}

@@ -21,6 +21,7 @@
 # Units: mm, s, tonne, N, MPa. The bar lies along +x from x = 0 (impact face, on the wall) to x = 32.4.
 TITLE: Taylor bar, copper (Johnson-Cook form of the bilinear benchmark), 227 m/s, SPH 3800 particles
 INCLUDE: [materials/copper_jc.k]
+CONTROL_UNITS: {LENGTH: mm, TIME: sec, MASS: mtrc_ton, TEMP: k}   # reported as given; sphrun converts nothing
 CONTROL_TERMINATION: {ENDTIM: 8.0e-5}
 CONTROL_TIMESTEP: {TSSFAC: 0.9}
 CONTROL_SPH: {NCBS: 1, FORM: 0}

@@ -6,6 +6,7 @@
 # Mesh convergence study (docs/fem.md): --set SPHRUN_SOLID_CYLINDER.NCORE=2/4/8 MRING=2/3/6 KLAYER=20/40/80.
 TITLE: Taylor bar, 1018 steel, 200 m/s, FEM 2560 hexahedra (Nastasescu & Gavrila 2011)
 INCLUDE: [materials/steel_1018.k]
+CONTROL_UNITS: {LENGTH: mm, TIME: sec, MASS: mtrc_ton, TEMP: k}   # reported as given; sphrun converts nothing
 CONTROL_TERMINATION: {ENDTIM: 3.0e-3}
 CONTROL_TIMESTEP: {TSSFAC: 0.9}
 CONTROL_BULK_VISCOSITY: {Q1: 1.5, Q2: 0.06}

@@ -53,7 +53,7 @@ def check(deck, set=None, params=None, lenient=False) -> dict:
 
 
 def compare(runs, ref, quantities=None, paper=False):
-    """``sphrun compare`` as a pandas DataFrame (rows ``run, quantity, value, ref_value, error_pct``)."""
+    """``sphrun compare`` as a pandas DataFrame (rows ``run, quantity, value, ref_value, error_pct, unit``)."""
     from .api import compare_frame
 
     return compare_frame(runs, ref, quantities, paper)

@@ -196,10 +196,38 @@ def run_result(deck: str | os.PathLike, set=None, endtim: float | None = None,
 
 
 def compare_frame(runs, ref: str, quantities: list[str] | None = None, paper: bool = False):
-    """``sphrun compare`` as a pandas DataFrame: rows ``run, quantity, value, ref_value, error_pct``."""
+    """``sphrun compare`` as a pandas DataFrame: rows ``run, quantity, value, ref_value, error_pct, unit``."""
     import pandas as pd
 
     from .post.compare import compare, json_rows
 
     runs = [runs] if isinstance(runs, (str, os.PathLike)) else list(runs)
     return pd.DataFrame(json_rows(compare([str(r) for r in runs], str(ref), quantities, paper)))
+
+
+def plot(runs, what: str = "histories", output: str | os.PathLike | None = None, point: str | None = None,
+         times: list[float] | None = None, field: str = "plastic_strain"):
+    """``sphrun plot``: draw one figure of run folders into ``output`` (PNG; default
+    ``<first run's name>_<what>.png`` in the current directory); returns the path."""
+    from pathlib import Path
+
+    from .post import plots
+
+    runs = [runs] if isinstance(runs, (str, os.PathLike)) else list(runs)
+    fig = plots.figure(what, runs, point=point, times=times, field=field)
+    out = Path(output) if output is not None else Path.cwd() / f"{Path(runs[0]).resolve().name}_{what}.png"
+    return plots.save(fig, out)
+
+
+def plot_run(outdir: str | os.PathLike) -> list:
+    """``sphrun run --plot``: the default figures of a finished run, written into its folder as
+    ``plot_<what>.png`` and listed in its run.json (``--overwrite`` removes them with the rest)."""
+    from pathlib import Path
+
+    from .output.manifest import add_files
+    from .post import plots
+
+    outdir = Path(outdir)
+    made = [plot([outdir], w, outdir / f"plot_{w}.png") for w in plots.default_set(outdir)]
+    add_files(outdir, [p.name for p in made])
+    return made

@@ -136,7 +136,8 @@ def _print_check(rep: dict) -> None:
 @click.option("--restart", type=click.Path(dir_okay=False), default=None, help="Continue from a d3dump restart file.")
 @click.option("--lenient", is_flag=True, help="Warn instead of failing on physics sphrun does not implement.")
 @click.option("--quiet", is_flag=True, help="No progress bar.")
-def run_cmd(deck, outdir, sets, params, endtim, threads, no_fields, overwrite, restart, lenient, quiet):
+@click.option("--plot", "plot", is_flag=True, help="Draw the default figures (sphrun plot) into OUTDIR at the end.")
+def run_cmd(deck, outdir, sets, params, endtim, threads, no_fields, overwrite, restart, lenient, quiet, plot):
     """Run a deck to its termination time; writes LS-DYNA-style histories, fields and run.json."""
     from .. import api
     from ..errors import DeckError, Where
@@ -175,6 +176,9 @@ def run_cmd(deck, outdir, sets, params, endtim, threads, no_fields, overwrite, r
     else:
         res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, None, lenient)
     _print_run(res, con)
+    if plot:
+        for p in api.plot_run(res.outdir):
+            click.echo(f"wrote {p}", err=True)
     code = STOP_EXIT.get(res.stop_reason, 3)
     if code:
         raise SystemExit(code)
@@ -236,6 +240,28 @@ def compare_cmd(runs, ref, paper, fmt, quantities):
         for r in g[1:]:
             t.add_row(*r)
         console_out().print(t)
+
+
+@cli.command("plot")
+@click.argument("runs", nargs=-1, required=True, type=click.Path(file_okay=False))
+@click.option("-o", "output", type=click.Path(dir_okay=False), default=None,
+              help="PNG to write (default: <first run>_<what>.png in the current directory).")
+@click.option("--what", type=click.Choice(["histories", "energy", "wall", "shape"]), default="histories",
+              help="histories: x-displacement and x-velocity of the history points; energy: glstat's balance; "
+                   "wall: rigid-wall normal force; shape: the deformed bar at --times, coloured by --field.")
+@click.option("--point", default=None, help="Only this history point (name or id).")
+@click.option("--times", default=None, metavar="T1,T2,...", help="shape: the field states nearest these times.")
+@click.option("--field", default="plastic_strain", help="shape: the field that colours the points.")
+def plot_cmd(runs, output, what, point, times, field):
+    """Figures of one or several run folders (matplotlib; pip install 'sphrun[plot]')."""
+    from .. import api
+    from ..errors import DeckError, Where
+
+    try:
+        tlist = [float(t) for t in times.split(",")] if times else None
+    except ValueError:
+        raise DeckError(f"--times {times}", Where("--times"), expected="comma-separated times, e.g. 0,1e-3,3e-3") from None
+    click.echo(f"wrote {api.plot(list(runs), what, output, point, tlist, field)}", err=True)
 
 
 @cli.command("bench")

@@ -74,8 +74,9 @@ def build_model(deck: Deck, lenient: bool = False) -> Model:
     for e in deck.entries:
         if e.schema.effect == "noeffect":
             b.note(f"*{e.full_name} (line {e.where.line}): accepted, no effect in sphrun")
+    units = controls.units(b)
     return Model(deck.title, control, parts, particles, nodes, hexes, walls, symmetry, spc, curves, outputs,
-                 b.notes, deck.source, formulation)
+                 b.notes, deck.source, formulation, units)
 
 
 def stable_dt(model: Model) -> tuple[float, str]:

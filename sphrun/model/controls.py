@@ -164,3 +164,13 @@ def _viscosity(b: Builder, has_sph: bool, kw: dict) -> None:
             b.note(f"XSPH (Monaghan 1989): particles move with v + {ext['XSPH']:g} sum_j m_j/rho_ij (v_j - v_i) "
                    "W_ij; momentum and energies use v")
         kw.update(as_eps=ext["ASEPS"], as_n=ext["ASN"], xsph=ext["XSPH"])
+
+
+def units(b) -> dict | None:
+    """*CONTROL_UNITS as written (reported, never applied: sphrun.units), None without the card."""
+    from ..units import describe
+
+    e = b.deck.first("CONTROL_UNITS")
+    u = None if e is None else {k: e[k] for k in ("LENGTH", "TIME", "MASS", "TEMP")}
+    b.note(describe(u))
+    return u

@@ -285,6 +285,8 @@ class Model:
     #: the SPH formulation (CONTROL_SPH FORM) resolved once by the builder; None when the model has no
     #: SPH parts (FORM then has no effect, sphrun.model.controls)
     formulation: FormSpec | None = None
+    #: *CONTROL_UNITS as written ({"LENGTH", "TIME", "MASS", "TEMP"}), None without the card (sphrun.units)
+    units: dict | None = None
 
     def part(self, pid: int) -> Part:
         for p in self.parts:

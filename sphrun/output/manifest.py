@@ -46,6 +46,8 @@ from pathlib import Path
 
 from .. import __version__
 from ..fileio import atomic_write_text
+from ..units import describe as describe_units
+from ..units import record as units_record
 
 FINISHED = ("endtim", "endcyc")  # stop reasons of a normal termination
 STANDARD_KEYS = ("sphrun_version", "deck_digest", "overrides", "threads", "stop_reason", "cycles", "time",
@@ -126,6 +128,7 @@ class Manifest:
             "wall_s": float(wall_s),
             "deck": str(info["deck"]) if info.get("deck") is not None else (m.source or None),
             "title": m.title,
+            "units": units_record(getattr(m, "units", None)),
             "command": info.get("command", info.get("command_line")),
             "message": message or "",
             "started": self.started,
@@ -192,6 +195,7 @@ def start_lines(model, info: dict) -> list[str]:
             f"command: {info.get('command', info.get('command_line', ''))}",
             f"threads: {info.get('threads')}",
             f"title: {model.title}",
+            f"units: {describe_units(getattr(model, 'units', None))}",
             f"particles {len(model.particles)}, nodes {len(model.nodes)}, hexahedra {len(model.hexes)}, "
             f"parts {len(model.parts)}"]
 
@@ -206,7 +210,8 @@ def summary_lines(doc: dict) -> list[str]:
     if doc.get("writer_errors"):
         L.append("  writer errors:")
         L += [f"    {e}" for e in doc["writer_errors"]]
-    L.append("  files: " + ", ".join(doc["files"]))
+    L.append("  files:")
+    L += [f"    {f}" for f in doc["files"]]
     L.append(termination_line(doc))
     return L
 
@@ -221,3 +226,13 @@ def termination_line(doc: dict) -> str:
     msg = term.get("message") or ""
     return (f"{head}    {reason} at t = {float(term.get('time', doc.get('time', 0.0))):.6e}, "
             f"cycle {term.get('cycle', doc.get('cycles'))}" + (f": {msg}" if msg else ""))
+
+
+def add_files(outdir: Path, names: list[str]) -> dict:
+    """List files written into a finished run's folder after it closed (``sphrun run --plot``) in its
+    run.json, so ``--overwrite`` may remove them later; returns the rewritten document."""
+    path = Path(outdir) / "run.json"
+    doc = json.loads(path.read_text())
+    doc["files"] = sorted(set(doc.get("files", [])) | set(names))
+    atomic_text(path, json.dumps(doc, indent=2) + "\n")
+    return doc

@@ -21,6 +21,7 @@ import numpy as np
 import yaml
 
 from ..errors import DeckError, Where
+from ..units import DECK_UNITS, run_units, unit_of
 from . import metrics
 
 PAPER = Path(__file__).resolve().parents[1] / "data" / "paper_tables.yaml"
@@ -89,8 +90,10 @@ def compare(runs: list[str], ref: str, quantities: list[str] | None = None, pape
         err = {k: (100.0 * (vals[k] - ref_vals[k]) / ref_vals[k]
                    if k in vals and k in ref_vals and ref_vals[k] else None) for k in q}
         rows.append({"run": _label(r), "path": str(r), "values": {k: vals.get(k) for k in q}, "error_pct": err})
+    units = run_units(run_paths[0]) if run_paths else {}
     return {"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
-            "rows": rows, "paper": paper_rows() if paper else {}}
+            "rows": rows, "paper": paper_rows() if paper else {}, "units": units,
+            "unit": {k: unit_of(metrics.KINDS.get(k, "-"), units) for k in q}}
 
 
 def json_rows(table: dict) -> list[dict]:
@@ -99,20 +102,21 @@ def json_rows(table: dict) -> list[dict]:
     for r in table["rows"]:
         for k in table["quantities"]:
             out.append({"run": r["run"], "quantity": k, "value": r["values"][k],
-                        "ref_value": table["ref"]["values"][k], "error_pct": r["error_pct"][k]})
+                        "ref_value": table["ref"]["values"][k], "error_pct": r["error_pct"][k],
+                        "unit": table["unit"][k]})
     return out
 
 
 def _fmt(v, k) -> str:
     if v is None:
         return "-"
-    return f"{v:.3f}" if metrics.UNITS.get(k) == "mm" else f"{v:.6g}" if abs(v) < 1e4 else f"{v:.0f}"
+    return f"{v:.3f}" if metrics.KINDS.get(k) == "length" else f"{v:.6g}" if abs(v) < 1e4 else f"{v:.0f}"
 
 
 def grid(table: dict) -> list[list[str]]:
     """Header + rows of text cells: reference, each run with its Er. [%] line, paper rows."""
     q = table["quantities"]
-    head = ["model"] + [f"{k} [{metrics.UNITS.get(k, '')}]" for k in q]
+    head = ["model"] + [f"{k} [{table['unit'][k]}]" for k in q]
     out = [head, [f"REF: {table['ref']['label']}"] + [_fmt(table["ref"]["values"][k], k) for k in q]]
     for r in table["rows"]:
         out.append([r["run"]] + [_fmt(r["values"][k], k) for k in q])
@@ -126,6 +130,8 @@ def markdown(table: dict) -> str:
     g = grid(table)
     lines = ["| " + " | ".join(g[0]) + " |", "|" + "---|" * len(g[0])]
     lines += ["| " + " | ".join(r) + " |" for r in g[1:]]
+    if any(u == DECK_UNITS for u in table["unit"].values()):
+        lines += ["", "Units: the first run's deck declares none (*CONTROL_UNITS): values are in the deck's own units."]
     if table["paper"]:
         lines.append("")
         lines.append("Paper rows are the seed paper's LS-DYNA values (Nastasescu & Gavrila 2011, Tables 1-2), shown "

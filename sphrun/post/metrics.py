@@ -106,10 +106,12 @@ def history(run: str | Path, name: str) -> dict[str, np.ndarray]:
 # Taylor-bar quantities (the paper's Tables 1 and 2, validation issue)
 
 QUANTITIES = ("head_ux_max", "head_vx_max", "tail_ux_max", "tail_vx_max")
-UNITS = {"head_ux_max": "mm", "tail_ux_max": "mm", "head_vx_max": "mm/s", "tail_vx_max": "mm/s",
-         "final_length": "mm", "face_diameter": "mm", "contact_duration": "s", "rebound_velocity": "mm/s",
-         "peak_wall_force": "N", "energy_ratio": "-", "peak_plastic_strain": "-", "nn_min": "-", "nn_p01": "-",
-         "nn_mean": "-", "nn_cov": "-", "paired_fraction": "-", "clumped_fraction": "-"}
+#: the kind of unit of each quantity (sphrun.units.unit_of turns it into the run's unit, *CONTROL_UNITS)
+KINDS = {"head_ux_max": "length", "tail_ux_max": "length", "head_vx_max": "velocity", "tail_vx_max": "velocity",
+         "final_length": "length", "face_diameter": "length", "contact_duration": "time",
+         "rebound_velocity": "velocity", "peak_wall_force": "force", "energy_ratio": "-",
+         "peak_plastic_strain": "-", "nn_min": "-", "nn_p01": "-", "nn_mean": "-", "nn_cov": "-",
+         "paired_fraction": "-", "clumped_fraction": "-"}
 
 
 def point_metrics(nodout: dict[str, np.ndarray], name: str) -> dict:

@@ -85,7 +85,7 @@ def test_example_fields_metrics_compare(example):
     np.testing.assert_array_equal(ns["mid"].points, r.fields[1].points)
     assert r.metrics["head_ux_max"] == pytest.approx(np.abs(ns["head"]["x-disp"]).max(), rel=0, abs=0)
     table = ns["table"]
-    assert list(table.columns) == ["run", "quantity", "value", "ref_value", "error_pct"]
+    assert list(table.columns) == ["run", "quantity", "value", "ref_value", "error_pct", "unit"]
     assert (table["error_pct"] == 0).all() and (table["value"] == table["ref_value"]).all()
     assert ns["model"]["particles"] == 240
     assert ns["again"].run_info == r.run_info

@@ -58,8 +58,10 @@ def test_compare_against_itself_and_paper(short_run):
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
     for r in data:
-        assert set(r) == {"run", "quantity", "value", "ref_value", "error_pct"}
+        assert set(r) == {"run", "quantity", "value", "ref_value", "error_pct", "unit"}
         assert abs(r["error_pct"]) < 0.01  # the ASCII file only loses digits
+        assert r["unit"] == {"head_ux_max": "mm", "tail_ux_max": "mm"}.get(r["quantity"], "mm/s")  # CONTROL_UNITS
+    assert "head_vx_max [mm/s]" in md and "head_ux_max [mm]" in md
 
 
 def test_compare_bad_reference_is_a_user_error(short_run):

@@ -1,6 +1,6 @@
 """*CONTROL_ keywords. Layouts and defaults: LS-DYNA keyword reference §3 and §9."""
 
-from ..schema import REGISTRY, F, I, Keyword, card
+from ..schema import REGISTRY, A, F, I, Keyword, card
 
 G = "control"
 FORMS = (0, 1, 2, 3, 4, 5, 6, 7, 8, 9, 10, 12, 13, 15, 16)
@@ -97,3 +97,19 @@ REGISTRY.add(Keyword("CONTROL_ENERGY", (card(
     I("DRLEN", 1, "drilling energy (implicit shells)", choices=_EN),
     I("DISEN", 1, "dissipated energy (implicit)", choices=_EN),
     label="card 1"),), "Which energies are computed and enter the energy balance.", G))
+
+
+# *CONTROL_UNITS: layout and words as ansys-dyna-core 0.12.1 models the keyword (its class ControlUnits,
+# generated from the LS-DYNA keyword manual): one card, LENGTH, TIME, MASS, TEMP, A10 each in columns
+# 1-40, defaults m, sec, kg, k. sphrun reports the units (run.log, run.json, tables, plot axes) and
+# converts nothing.
+_UNIT_WORDS = {"LENGTH": (("m", "mm", "cm", "mil", "in", "ft", "yd"), "m", "length unit"),
+               "TIME": (("sec", "min", "hr", "ms", "micro_s"), "sec", "time unit"),
+               "MASS": (("kg", "g", "oz", "lb", "ton", "mtrc_ton"), "kg", "mass unit (mtrc_ton = tonne)"),
+               "TEMP": (("k", "c", "f", "r"), "k", "temperature unit (kelvin, celsius, fahrenheit, rankine)")}
+REGISTRY.add(Keyword("CONTROL_UNITS", (card(
+    *(A(name, default, doc, choices=words)
+      for name, (words, default, doc) in _UNIT_WORDS.items()),
+    label="card 1"),), "Units of the deck, reported in run.log, run.json, compare tables and plot axes; never "
+    "converted (layout: ansys-dyna-core 0.12.1 ControlUnits, from the LS-DYNA keyword manual).", G,
+    effect="output"))
