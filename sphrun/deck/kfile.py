@@ -336,7 +336,31 @@ def _free(card: Card, values: list) -> str:
     return ",".join(out)
 
 
-def _entry_lines(e: Entry, headers: bool) -> list[str]:
+#: row keywords written for LS-DYNA (``convert --lsdyna``) in the manual's fixed columns, only their first
+#: fields: *ELEMENT_SPH as NID I8, PID I8, MASS E16 (no NEND: the expanded deck has none), one particle a
+#: line; a mass whose exact text is longer than 16 characters is rounded to the nearest that fits
+#: (15 characters and a blank: 10 significant digits, relative change <= 5e-10).
+LSDYNA_ROWS = {"ELEMENT_SPH": 3}
+
+
+def lsdyna_row(card: Card, values: list, nfields: int) -> str:
+    """One row in fixed columns, reals rounded to their width when they must be (see LSDYNA_ROWS)."""
+    from .values import nearest_real
+
+    out = []
+    for f, v in zip(card.fields[:nfields], values[:nfields]):
+        w = f.write_width or f.width
+        # one column kept blank before a real, so the line also splits on whitespace
+        out.append(nearest_real(float(v), w - 1).rjust(w) if f.kind == "F" else format_value(f, v, w).rjust(w))
+    return "".join(out)
+
+
+def _lsdyna_header(card: Card, nfields: int) -> str:
+    return "$#" + "".join(f.name.lower().rjust((f.write_width or f.width) - (2 if k == 0 else 0))
+                          for k, f in enumerate(card.fields[:nfields]))
+
+
+def _entry_lines(e: Entry, headers: bool, lsdyna: bool = False) -> list[str]:
     kw = e.schema
     lines = [f"*{e.full_name}"]
     cards = e.present_cards()
@@ -350,6 +374,12 @@ def _entry_lines(e: Entry, headers: bool) -> list[str]:
             lines.append(_header(c))
         lines.append(format_card(c, [e.values.get(f.name, f.default) for f in c.fields]))
     if kw.rows is not None and e.rows:
+        fixed = LSDYNA_ROWS.get(kw.name) if lsdyna and not e.options else None
+        if fixed:
+            if headers:
+                lines.append(_lsdyna_header(kw.rows, fixed))
+            lines += [lsdyna_row(kw.rows, list(r), fixed) for r in e.rows]
+            return lines
         if headers:
             lines.append(_header(kw.rows))
         for r in e.rows:
@@ -396,7 +426,7 @@ def dumps_k(deck: Deck, headers: bool = True, out_dir: str | os.PathLike | None 
                 out += ["*INCLUDE", inc]
                 written.add(inc)
             continue
-        out += _entry_lines(e, headers)
+        out += _entry_lines(e, headers, lsdyna)
     out.append("*END")
     return "\n".join(out) + "\n"
 

@@ -157,6 +157,19 @@ def _compact_exp(s: str) -> str:
     return f"{mant}e{int(exp)}"
 
 
+def nearest_real(v: float, width: int) -> str:
+    """The text of at most ``width`` characters nearest to ``v`` (exact when one exists): LS-DYNA's
+    fixed columns for a value whose exact text is longer (e.g. *ELEMENT_SPH MASS, E16)."""
+    exact = _format_real(float(v), width)
+    if exact is not None:
+        return exact
+    for p in range(16, -1, -1):
+        for c in (f"{v:.{p}e}", _compact_exp(f"{v:.{p}e}")):
+            if len(c) <= width:
+                return c
+    raise ValueError(f"{v!r} has no text of {width} characters")
+
+
 def _format_real(v: float, width: int) -> str | None:
     cands = []
     if v == int(v) and abs(v) < 1e15:

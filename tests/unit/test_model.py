@@ -87,14 +87,20 @@ def test_elastic_bar_deck():
         assert np.dot(s.normal, np.array(s.point)) < 0
 
 
-def _same_model(a, b):
+def _same_model(a, b, mass_rtol=0.0):
+    """Equal Models; ``mass_rtol``: particle masses (and the volumes derived from them) may differ by
+    that much (an LS-DYNA deck's *ELEMENT_SPH MASS is E16: 10 significant digits, sphrun.deck.kfile)."""
     assert len(a.parts) == len(b.parts)
     for pa, pb in zip(a.parts, b.parts):
         assert (pa.pid, pa.kind, pa.start, pa.stop, pa.material.kind, pa.section) == \
                (pb.pid, pb.kind, pb.start, pb.stop, pb.material.kind, pb.section)
         assert np.array_equal(pa.material.props, pb.material.props) and pa.h0 == pb.h0
-    for name in ("ids", "x", "v", "mass", "volume", "h0", "part"):
+    exact = ("ids", "x", "v", "h0", "part") + (("mass", "volume") if not mass_rtol else ())
+    for name in exact:
         assert np.array_equal(getattr(a.particles, name), getattr(b.particles, name)), name
+    if mass_rtol:
+        for name in ("mass", "volume"):
+            np.testing.assert_allclose(getattr(b.particles, name), getattr(a.particles, name), rtol=mass_rtol, atol=0)
     for name in ("ids", "x", "v"):
         assert np.array_equal(getattr(a.nodes, name), getattr(b.nodes, name)), name
     assert np.array_equal(a.hexes.nodes, b.hexes.nodes) and np.array_equal(a.hexes.ids, b.hexes.ids)
@@ -121,7 +127,7 @@ def test_convert_lsdyna_expands_generators_same_model(tmp_path, deck):
     api.convert(DECKS / deck, out, lsdyna=True)
     text = out.read_text()
     assert "*SPHRUN_" not in text and "*NODE" in text and "*DATABASE_HISTORY_NODE" in text
-    _same_model(build_model(load_deck(DECKS / deck)), build_model(load_deck(out)))
+    _same_model(build_model(load_deck(DECKS / deck)), build_model(load_deck(out)), mass_rtol=5e-10)
 
 
 def test_committed_taylor_bar_k_matches_yaml():

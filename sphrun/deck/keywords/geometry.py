@@ -1,7 +1,9 @@
 """Nodes, SPH and solid elements, sets. Layouts: LS-DYNA keyword reference §7, §11.
 
 *NODE and *ELEMENT_* use the I8/F16 layouts. *ELEMENT_SPH NEND is read from columns 33-42 and
-written right-justified in 33-40 (its width is not settled between sources).
+written right-justified in 33-40 (its width is not settled between sources); ``convert --lsdyna``
+writes *ELEMENT_SPH in the manual's fixed layout NID I8, PID I8, MASS E16 without NEND, one particle
+a line (sphrun.deck.kfile.LSDYNA_ROWS).
 """
 
 from ..schema import REGISTRY, TITLE_OPTION, A, F, I, Keyword, Option, card
