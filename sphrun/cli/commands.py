@@ -8,6 +8,7 @@ import sys
 import click
 
 from .. import __version__, signals
+from .. import log as _log
 from ..errors import SphrunError
 from .console import console_out
 from .kernels import kernels as kernels_cmd
@@ -16,8 +17,15 @@ from .render import render_error
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
 @click.version_option(__version__, prog_name="sphrun")
-def cli() -> None:
+@click.option("-v", "--verbose", count=True, help="More messages on stderr (debug).")
+@click.option("-q", "--quiet", is_flag=True, help="Only warnings and errors on stderr; no progress bar.")
+@click.pass_context
+def cli(ctx, verbose: int, quiet: bool) -> None:
     """sphrun: batch SPH for impact and solid mechanics, driven by LS-DYNA-style decks."""
+    from .. import log
+
+    log.configure(verbose, quiet)
+    ctx.obj = {"quiet": quiet, "verbose": verbose}
 
 
 @cli.command("convert")
@@ -32,7 +40,7 @@ def convert_cmd(src: str, dst: str, lsdyna: bool, params: tuple[str, ...]) -> No
     from .. import api
 
     api.convert(src, dst, lsdyna=lsdyna, params=_params(params))
-    click.echo(f"wrote {dst}", err=True)
+    _log.info(f"wrote {dst}")
 
 
 @cli.command("cards")
@@ -129,7 +137,7 @@ def _print_check(rep: dict) -> None:
 @click.option("--param", "params", multiple=True, metavar="NAME=V", help="Set a *PARAMETER.")
 @click.option("--endtim", type=float, default=None, help="Same as --set CONTROL_TERMINATION.ENDTIM=T.")
 @click.option("--threads", type=int, default=None, help="Numba threads (default: all cores).")
-@click.option("--no-fields", is_flag=True, help="Do not write d3plot field states (the final state is still written).")
+@click.option("--no-fields", is_flag=True, help="Do not write field states (fields/ VTU and the d3plot family; the final VTU state is still written).")
 @click.option("--overwrite", is_flag=True,
               help="Replace a previous run's files in OUTDIR (only those its run.json lists; anything else "
                    "there makes the run refuse to start, deleting nothing).")
@@ -146,39 +154,19 @@ def run_cmd(deck, outdir, sets, params, endtim, threads, no_fields, overwrite, r
     if restart:
         raise DeckError("--restart is not implemented yet", Where("--restart"),
                         expected="a fresh run (restart dumps are a later feature)")
+    quiet = quiet or bool((click.get_current_context().obj or {}).get("quiet"))
     con = console_out() if not quiet else None
-    progress = None
     if con is not None and sys.stderr.isatty():
-        from rich.console import Console
-        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+        from .progress import RunProgress
 
-        progress = Progress(TextColumn("[bold]t[/bold] {task.fields[t]}"), BarColumn(),
-                            TextColumn("cycle {task.fields[cycle]}  dt {task.fields[dt]}  energy ratio {task.fields[ratio]}"),
-                            TimeRemainingColumn(), console=Console(stderr=True), transient=False)
-        task = None
-        last = [0.0]
-
-        def observer(st):
-            import time as _t
-
-            now = _t.perf_counter()
-            if now - last[0] < 0.2:
-                return
-            last[0] = now
-            progress.update(task, total=getattr(st, "endtim", None), completed=st.t, t=f"{st.t:.4e}", cycle=st.cycle, dt=f"{st.dt:.3e}",
-                            ratio=f"{st.energy_ratio:.4f}")
-    else:
-        observer = None
-    if progress is not None:
-        with progress:
-            task = progress.add_task("run", total=None, t="0", cycle=0, dt="-", ratio="1.0000")
-            res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, observer, lenient)
+        with RunProgress() as bar:
+            res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, bar, lenient)
     else:
         res = _run(api, deck, outdir, sets, params, endtim, threads, no_fields, overwrite, None, lenient)
     _print_run(res, con)
     if plot:
         for p in api.plot_run(res.outdir):
-            click.echo(f"wrote {p}", err=True)
+            _log.info(f"wrote {p}")
     code = STOP_EXIT.get(res.stop_reason, 3)
     if code:
         raise SystemExit(code)
@@ -261,7 +249,7 @@ def plot_cmd(runs, output, what, point, times, field):
         tlist = [float(t) for t in times.split(",")] if times else None
     except ValueError:
         raise DeckError(f"--times {times}", Where("--times"), expected="comma-separated times, e.g. 0,1e-3,3e-3") from None
-    click.echo(f"wrote {api.plot(list(runs), what, output, point, tlist, field)}", err=True)
+    _log.info(f"wrote {api.plot(list(runs), what, output, point, tlist, field)}")
 
 
 @cli.command("bench")
@@ -288,8 +276,8 @@ def validate_cmd(cases, reuse: bool, store_refs: bool) -> None:
     from ..study import validate
 
     validate.validate(list(cases) or None, reuse=reuse, store_refs=store_refs,
-                      log=lambda m: click.echo(m, err=True))
-    click.echo(f"wrote {validate.REPORT}", err=True)
+                      log=_log.info)
+    _log.info(f"wrote {validate.REPORT}")
 
 
 def _params(items: tuple[str, ...]) -> dict:
