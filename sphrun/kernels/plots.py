@@ -18,7 +18,7 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import SphrunError
+from ..plotting import pyplot as _pyplot
 from . import checks as KC
 from . import functions as K
 
@@ -31,17 +31,6 @@ _COLUMNS = (
     ("quadratic", "gradient", True, r"$\langle\nabla f\rangle$, quadratic $f$, corrected"),
 )
 _ROWS = (("regular", "interior"), ("regular", "surface"), ("jittered", "interior"), ("jittered", "surface"))
-
-
-def _pyplot():
-    try:
-        import matplotlib
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise SphrunError("matplotlib is not installed: pip install 'sphrun[plot]'") from exc
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _curves(kid: int, dim: int = PLOT_DIM, n: int = 801):

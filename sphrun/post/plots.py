@@ -20,7 +20,8 @@ from pathlib import Path
 
 import numpy as np
 
-from ..errors import DeckError, SphrunError, Where
+from ..errors import DeckError, Where
+from ..plotting import pyplot
 from .metrics import field_states, read_csv
 from ..units import label as unit_label
 from ..units import run_units
@@ -28,17 +29,6 @@ from ..units import run_units
 WHAT = ("histories", "energy", "wall", "shape")
 SOFTWARE = "sphrun plot"
 ENERGIES = ("kinetic energy", "internal energy", "hourglass energy", "stonewall energy", "total energy")
-
-
-def pyplot():
-    try:
-        import matplotlib
-    except ImportError as exc:  # pragma: no cover - depends on the environment
-        raise SphrunError("matplotlib is not installed: pip install 'sphrun[plot]'") from exc
-    matplotlib.use("Agg", force=True)
-    import matplotlib.pyplot as plt
-
-    return plt
 
 
 def _need(run: Path, name: str) -> Path:
@@ -80,37 +70,36 @@ def histories(runs: list[Path], point: str | None = None):
     return fig
 
 
-def energy(runs: list[Path]):
-    plt = pyplot()
+def _time_plot(runs: list[Path], curves, ylabel: str, kind: str, title: str):
+    """One axes against time: ``curves(run)`` yields (label, time, values) for each run."""
     u = run_units(runs[0])
-    fig, ax = plt.subplots(figsize=(7.5, 4.5), constrained_layout=True)
+    fig, ax = pyplot().subplots(figsize=(7.5, 4.5), constrained_layout=True)
     for run in runs:
-        g = read_csv(_need(run, "glstat.csv"))
-        for q in ENERGIES:
-            ax.plot(g["time"], g[q], label=f"{_label(run, runs)} {q}" if len(runs) > 1 else q)
+        for name, t, v in curves(run):
+            ax.plot(t, v, label=f"{_label(run, runs)} {name}" if len(runs) > 1 else name)
     ax.set_xlabel(unit_label("time", "time", u))
-    ax.set_ylabel(unit_label("energy", "energy", u))
+    ax.set_ylabel(unit_label(ylabel, kind, u))
     ax.grid(alpha=0.3)
     ax.legend(fontsize=8)
-    ax.set_title("energy balance (glstat)")
+    ax.set_title(title)
     return fig
+
+
+def energy(runs: list[Path]):
+    def curves(run):
+        g = read_csv(_need(run, "glstat.csv"))
+        return [(q, g["time"], g[q]) for q in ENERGIES]
+
+    return _time_plot(runs, curves, "energy", "energy", "energy balance (glstat)")
 
 
 def wall(runs: list[Path]):
-    plt = pyplot()
-    u = run_units(runs[0])
-    fig, ax = plt.subplots(figsize=(7.5, 4.5), constrained_layout=True)
-    for run in runs:
+    def curves(run):
         rw = read_csv(_need(run, "rwforc.csv"))
-        for w in np.unique(rw["wall#"]):
-            sel = rw["wall#"] == w
-            ax.plot(rw["time"][sel], rw["normal-force"][sel], label=f"{_label(run, runs)} wall {int(w)}")
-    ax.set_xlabel(unit_label("time", "time", u))
-    ax.set_ylabel(unit_label("wall normal force", "force", u))
-    ax.grid(alpha=0.3)
-    ax.legend(fontsize=8)
-    ax.set_title("rigid wall force (rwforc)")
-    return fig
+        return [(f"wall {int(w)}", rw["time"][rw["wall#"] == w], rw["normal-force"][rw["wall#"] == w])
+                for w in np.unique(rw["wall#"])]
+
+    return _time_plot(runs, curves, "wall normal force", "force", "rigid wall force (rwforc)")
 
 
 def shape_points(mesh, field: str):
