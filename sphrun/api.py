@@ -206,7 +206,7 @@ def compare_frame(runs, ref: str, quantities: list[str] | None = None, paper: bo
 
 
 def plot(runs, what: str = "histories", output: str | os.PathLike | None = None, point: str | None = None,
-         times: list[float] | None = None, field: str = "plastic_strain"):
+         times: list[float] | None = None, field: str = "plastic_strain", tmax: float | None = None):
     """``sphrun plot``: draw one figure of run folders into ``output`` (PNG; default
     ``<first run's name>_<what>.png`` in the current directory); returns the path."""
     from pathlib import Path
@@ -214,7 +214,7 @@ def plot(runs, what: str = "histories", output: str | os.PathLike | None = None,
     from .post import plots
 
     runs = [runs] if isinstance(runs, (str, os.PathLike)) else list(runs)
-    fig = plots.figure(what, runs, point=point, times=times, field=field)
+    fig = plots.figure(what, runs, point=point, times=times, field=field, tmax=tmax)
     out = Path(output) if output is not None else Path.cwd() / f"{Path(runs[0]).resolve().name}_{what}.png"
     return plots.save(fig, out)
 

@@ -240,7 +240,8 @@ def compare_cmd(runs, ref, paper, fmt, quantities):
 @click.option("--point", default=None, help="Only this history point (name or id).")
 @click.option("--times", default=None, metavar="T1,T2,...", help="shape: the field states nearest these times.")
 @click.option("--field", default="plastic_strain", help="shape: the field that colours the points.")
-def plot_cmd(runs, output, what, point, times, field):
+@click.option("--tmax", type=float, default=None, help="Limit the time axis to [0, TMAX] (the curves keep every sample).")
+def plot_cmd(runs, output, what, point, times, field, tmax):
     """Figures of one or several run folders (matplotlib; pip install 'sphrun[plot]')."""
     from .. import api
     from ..errors import DeckError, Where
@@ -249,7 +250,7 @@ def plot_cmd(runs, output, what, point, times, field):
         tlist = [float(t) for t in times.split(",")] if times else None
     except ValueError:
         raise DeckError(f"--times {times}", Where("--times"), expected="comma-separated times, e.g. 0,1e-3,3e-3") from None
-    _log.info(f"wrote {api.plot(list(runs), what, output, point, tlist, field)}")
+    _log.info(f"wrote {api.plot(list(runs), what, output, point, tlist, field, tmax)}")
 
 
 @cli.command("bench")

@@ -153,8 +153,30 @@ def shape(runs: list[Path], times: list[float] | None = None, field: str = "plas
 
 
 def figure(what: str, runs: list[Path], point: str | None = None, times: list[float] | None = None,
-           field: str = "plastic_strain"):
-    runs = [Path(r) for r in runs]
+           field: str = "plastic_strain", tmax: float | None = None):
+    """The figure ``what`` of run folders; ``tmax`` limits the time axis (the curves keep every sample)."""
+    fig = _figure(what, [Path(r) for r in runs], point, times, field)
+    if what == "shape":
+        return fig
+    for ax in fig.axes:
+        ax.ticklabel_format(axis="x", style="sci", scilimits=(-3, 3))
+        if tmax is not None:
+            _clip_time(ax, float(tmax))
+    return fig
+
+
+def _clip_time(ax, tmax: float) -> None:
+    """Time axis [0, tmax]; the value axis fitted to what is visible there."""
+    ax.set_xlim(0.0, tmax)
+    seen = [np.asarray(ln.get_ydata(), float)[np.asarray(ln.get_xdata(), float) <= tmax] for ln in ax.get_lines()]
+    seen = np.concatenate([v[np.isfinite(v)] for v in seen]) if seen else np.zeros(0)
+    if seen.size:
+        lo, hi = float(seen.min()), float(seen.max())
+        pad = 0.05 * (hi - lo) if hi > lo else max(abs(hi), 1.0) * 0.05
+        ax.set_ylim(lo - pad, hi + pad)
+
+
+def _figure(what: str, runs: list[Path], point, times, field):
     for r in runs:
         if not r.is_dir():
             raise DeckError(f"run directory {r} does not exist", Where(str(r)), expected="an output folder of sphrun run")

@@ -66,3 +66,26 @@ def test_library_warnings_are_plain_lines_and_kept_for_run_log(capsys):
     assert "warning: something odd in the deck" in capsys.readouterr().err
     assert log.messages() == ["warning: something odd in the deck"]
     log.reset()
+
+
+def test_progress_bar_draws_percentage_eta_and_speed():
+    import io
+
+    import numpy as np
+    from rich.console import Console
+
+    from sphrun.cli.progress import RunProgress
+    from sphrun.solver.state import State
+
+    bar = RunProgress(interval=0.0)
+    buf = io.StringIO()
+    bar.progress.live.console = Console(file=buf, width=200, force_terminal=False)
+    st = State(x=np.zeros((100, 3)), t=0.0, cycle=0, dt=1e-7)
+    st.endtim = 1e-5
+    with bar:
+        for k in range(1, 4):
+            st.t, st.cycle = k * 1e-6, k * 10
+            bar(st)
+        task = bar.progress.tasks[0]
+        assert task.total == 1e-5 and task.percentage == pytest.approx(30.0)
+        assert task.fields["eta"] != "-:--:--" and task.fields["speed"] != "-"

@@ -46,6 +46,9 @@ def test_histories_overlay_equals_nodout_columns(runs):
     assert len(ax_u.get_lines()) == 4
     assert ax_u.get_ylabel() == "x-displacement [mm]" and ax_v.get_ylabel() == "x-velocity [mm/s]"
     assert ax_u.get_xlabel() == "time [s]"
+    zoom = plots.figure("histories", [runs[0]], tmax=3e-5).axes[0]
+    nd0 = read_csv(runs[0] / "nodout.csv")
+    assert zoom.get_xlim() == (0.0, 3e-5) and len(zoom.get_lines()[0].get_xdata()) == int((nd0["name"] == "head").sum())
     one = plots.figure("histories", [runs[0]], point="tail")
     assert list(lines_by_label(one.axes[0])) == [f"{runs[0].name} tail"]
 
