@@ -90,10 +90,16 @@ def compare(runs: list[str], ref: str, quantities: list[str] | None = None, pape
         err = {k: (100.0 * (vals[k] - ref_vals[k]) / ref_vals[k]
                    if k in vals and k in ref_vals and ref_vals[k] else None) for k in q}
         rows.append({"run": _label(r), "path": str(r), "values": {k: vals.get(k) for k in q}, "error_pct": err})
-    units = run_units(run_paths[0]) if run_paths else {}
-    return {"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
-            "rows": rows, "paper": paper_rows() if paper else {}, "units": units,
-            "unit": {k: unit_of(metrics.KINDS.get(k, "-"), units) for k in q}}
+    return with_units({"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
+                       "rows": rows, "paper": paper_rows() if paper else {}}, run_paths[0] if run_paths else None)
+
+
+def with_units(table: dict, run: Path | None) -> dict:
+    """The table with ``units`` (the run's run.json record, *CONTROL_UNITS) and ``unit`` per quantity."""
+    units = run_units(run) if run is not None else {}
+    table["units"] = units
+    table["unit"] = {k: unit_of(metrics.KINDS.get(k, "-"), units) for k in table["quantities"]}
+    return table
 
 
 def json_rows(table: dict) -> list[dict]:

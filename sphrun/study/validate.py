@@ -135,8 +135,9 @@ def table(case: dict, run_dirs: dict[str, Path]) -> dict:
                    if vals.get(k) is not None and ref_vals.get(k) else None) for k in q}
         rows.append({"run": C._label(d), "path": str(d), "values": {k: vals.get(k) for k in q},
                      "error_pct": err})
-    return {"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
-            "rows": rows, "paper": C.paper_rows() if case.get("paper") else {}}
+    return C.with_units({"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
+                         "rows": rows, "paper": C.paper_rows() if case.get("paper") else {}},
+                        next(iter(run_dirs.values()), None))
 
 
 def verdicts(case: dict, tab: dict) -> list[str]:
