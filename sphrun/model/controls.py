@@ -167,3 +167,13 @@ def _viscosity(b: Builder, has_sph: bool, kw: dict) -> None:
                   tl_strain=ext["TLSTRN"])
     hg = ext["HGTL"] if ext is not None and ext["HGTL"] is not None else forms.HG_DEFAULT
     kw.update(tl_hg=hg)
+
+
+def units(b) -> dict | None:
+    """*CONTROL_UNITS as written (reported, never applied: sphrun.units), None without the card."""
+    from ..units import describe
+
+    e = b.deck.first("CONTROL_UNITS")
+    u = None if e is None else {k: e[k] for k in ("LENGTH", "TIME", "MASS", "TEMP")}
+    b.note(describe(u))
+    return u

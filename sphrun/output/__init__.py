@@ -58,6 +58,7 @@ from pathlib import Path
 from .. import log as _log
 from .. import signals as _signals
 from .d3dump import Dumps
+from .d3plot import D3plotWriter
 from .fields import FieldWriter
 from .history import CHUNK, FLUSH_S, Cadence, make_histories
 from .positions import resume_writers, writer_positions
@@ -79,6 +80,8 @@ class Writers:
         self.fields_enabled = bool(fields)
         self.histories, self._notes = make_histories(model, self.outdir, chunk, flush_s)
         self.fields = FieldWriter(model, self.outdir) if self.fields_enabled else None
+        # the LS-DYNA binary family at the same times, when the deck asks for it (*DATABASE_BINARY_D3PLOT)
+        self.d3plot = D3plotWriter(model, self.outdir) if self.fields_enabled and model.outputs.d3plot > 0 else None
         self.field_cadence = Cadence(model.outputs.d3plot if self.fields_enabled else 0.0)
         self.manifest = Manifest(model, self.outdir, self.info)
         self.runlog = RunLog(self.outdir)
@@ -116,6 +119,8 @@ class Writers:
         if self.fields is not None:
             paths += self.fields.files()
         paths += self.dumps.files()
+        if self.d3plot is not None:
+            paths += self.d3plot.files()
         if self.manifest.path.exists():
             paths.append(self.manifest.path)
         if self.runlog.opened:
@@ -281,7 +286,7 @@ class Writers:
         for h in self.histories:
             attempt(h.name, h.flush)
         if self.fields is not None and state is not None and not self.fields.written(state):
-            attempt("d3plot", self._write_fields, state)  # the final state
+            attempt("fields", self._write_fields, state)  # the final state
         reached_end = bool(first) and stop_reason in FINISHED
         if reached_end:  # the run reached its end, its outputs did not
             stop_reason, message = "error", (f"the run reached its end ({message}) but writing the outputs "
@@ -324,8 +329,13 @@ class Writers:
         self._progress_at = _time.monotonic()
 
     def _write_fields(self, state) -> None:
-        self._running(state, self.fields.next_files())  # listed before the file exists
-        self.fields.write(state)
+        planned = self.fields.next_files() + (self.d3plot.next_files() if self.d3plot is not None else [])
+        self._running(state, planned)  # listed before the file exists
+        try:
+            self.fields.write(state)
+        finally:  # one lost format does not cost the other its state
+            if self.d3plot is not None:
+                self.d3plot.write(state)
 
     def _update_next(self) -> None:
         times = [h.cadence.next_time for h in self.histories]
@@ -344,7 +354,8 @@ class Writers:
         if self.fields is None:
             outs.append("field states: none (fields disabled)")
         elif self.field_cadence.active:
-            outs.append(f"field states every {self.field_cadence.dt:g} and at the end (d3plot.pvd)")
+            outs.append(f"field states every {self.field_cadence.dt:g} and at the end (fields.pvd; "
+                        "LS-DYNA binary d3plot, d3plot01 ... at the same times)")
         else:
             outs.append("field states: the final state only (no DATABASE_BINARY_D3PLOT)")
         rl.section("outputs", outs + self._notes)

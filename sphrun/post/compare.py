@@ -21,6 +21,7 @@ import numpy as np
 import yaml
 
 from ..errors import DeckError, Where
+from ..units import DECK_UNITS, run_units, unit_of
 from . import metrics
 from .runinfo import require_finished, run_info
 
@@ -123,8 +124,16 @@ def compare(runs: list[str], ref: str, quantities: list[str] | None = None, pape
         raise DeckError(f"nothing to compare: no quantity of {', '.join(q)} has both a value in the runs and a "
                         f"non-zero value in the reference {ref_label}", Where("--ref"),
                         expected="runs and a reference that share quantities (--quantity NAME ...)")
-    return {"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
-            "rows": rows, "paper": paper_rows() if paper else {}}
+    return with_units({"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
+                       "rows": rows, "paper": paper_rows() if paper else {}}, run_paths[0] if run_paths else None)
+
+
+def with_units(table: dict, run: Path | None) -> dict:
+    """The table with ``units`` (the run's run.json record, *CONTROL_UNITS) and ``unit`` per quantity."""
+    units = run_units(run) if run is not None else {}
+    table["units"] = units
+    table["unit"] = {k: unit_of(metrics.KINDS.get(k, "-"), units) for k in table["quantities"]}
+    return table
 
 
 def json_rows(table: dict) -> list[dict]:
@@ -133,20 +142,21 @@ def json_rows(table: dict) -> list[dict]:
     for r in table["rows"]:
         for k in table["quantities"]:
             out.append({"run": r["run"], "quantity": k, "value": r["values"][k],
-                        "ref_value": table["ref"]["values"][k], "error_pct": r["error_pct"][k]})
+                        "ref_value": table["ref"]["values"][k], "error_pct": r["error_pct"][k],
+                        "unit": table["unit"][k]})
     return out
 
 
 def _fmt(v, k) -> str:
     if v is None:
         return "-"
-    return f"{v:.3f}" if metrics.UNITS.get(k) == "mm" else f"{v:.6g}" if abs(v) < 1e4 else f"{v:.0f}"
+    return f"{v:.3f}" if metrics.KINDS.get(k) == "length" else f"{v:.6g}" if abs(v) < 1e4 else f"{v:.0f}"
 
 
 def grid(table: dict) -> list[list[str]]:
     """Header + rows of text cells: reference, each run with its Er. [%] line, paper rows."""
     q = table["quantities"]
-    head = ["model"] + [f"{k} [{metrics.UNITS.get(k, '')}]" for k in q]
+    head = ["model"] + [f"{k} [{table['unit'][k]}]" for k in q]
     out = [head, [f"REF: {table['ref']['label']}"] + [_fmt(table["ref"]["values"][k], k) for k in q]]
     for r in table["rows"]:
         out.append([r["run"]] + [_fmt(r["values"][k], k) for k in q])
@@ -160,6 +170,8 @@ def markdown(table: dict) -> str:
     g = grid(table)
     lines = ["| " + " | ".join(g[0]) + " |", "|" + "---|" * len(g[0])]
     lines += ["| " + " | ".join(r) + " |" for r in g[1:]]
+    if any(u == DECK_UNITS for u in table["unit"].values()):
+        lines += ["", "Units: the first run's deck declares none (*CONTROL_UNITS): values are in the deck's own units."]
     if table["paper"]:
         lines.append("")
         lines.append("Paper rows are the seed paper's LS-DYNA values (Nastasescu & Gavrila 2011, Tables 1-2), shown "

@@ -151,10 +151,12 @@ def history(run: str | Path, name: str) -> dict[str, np.ndarray]:
 # Taylor-bar quantities (the paper's Tables 1 and 2, validation issue)
 
 QUANTITIES = ("head_ux_max", "head_vx_max", "tail_ux_max", "tail_vx_max")
-UNITS = {"head_ux_max": "mm", "tail_ux_max": "mm", "head_vx_max": "mm/s", "tail_vx_max": "mm/s",
-         "final_length": "mm", "face_diameter": "mm", "contact_duration": "s", "rebound_velocity": "mm/s",
-         "peak_wall_force": "N", "energy_ratio": "-", "peak_plastic_strain": "-", "nn_min": "-", "nn_p01": "-",
-         "nn_mean": "-", "nn_cov": "-", "paired_fraction": "-", "clumped_fraction": "-"}
+#: the kind of unit of each quantity (sphrun.units.unit_of turns it into the run's unit, *CONTROL_UNITS)
+KINDS = {"head_ux_max": "length", "tail_ux_max": "length", "head_vx_max": "velocity", "tail_vx_max": "velocity",
+         "final_length": "length", "face_diameter": "length", "contact_duration": "time",
+         "rebound_velocity": "velocity", "peak_wall_force": "force", "energy_ratio": "-",
+         "peak_plastic_strain": "-", "nn_min": "-", "nn_p01": "-", "nn_mean": "-", "nn_cov": "-",
+         "paired_fraction": "-", "clumped_fraction": "-"}
 
 
 def point_metrics(nodout: dict[str, np.ndarray], name: str) -> dict:
@@ -170,16 +172,17 @@ def final_state(run: str | Path):
     """The last field state (meshio Mesh) of a run, or None."""
     import meshio
 
-    files = sorted((Path(run) / "d3plot").glob("state_*.vtu"))
-    if not files:
+    states = field_states(run)
+    if not states:
         return None
+    f = states[-1][1]
     try:
-        return meshio.read(files[-1])
+        return meshio.read(f)
     except Exception as exc:  # noqa: BLE001 - meshio raises many kinds on a garbled file
         from ..errors import DeckError, Where
 
-        raise DeckError(f"{files[-1]} is not a readable VTU field state ({type(exc).__name__}: {str(exc)[:120]})",
-                        Where(str(files[-1])), expected="a field state as sphrun run writes it") from None
+        raise DeckError(f"{f} is not a readable VTU field state ({type(exc).__name__}: {str(exc)[:120]})",
+                        Where(str(f)), expected="a field state as sphrun run writes it") from None
 
 
 def shape_metrics(mesh) -> dict:
@@ -268,11 +271,13 @@ def mesh_clumping(mesh, margin=0.0) -> dict:
 
 
 def field_states(run: str | Path) -> list[tuple[float, Path]]:
-    """(time, file) of every field state of a run, from ``d3plot.pvd``, in time order."""
+    """(time, file) of every field state of a run, from ``fields.pvd``, in time order."""
     import re
 
+    from ..output.fields import PVD_NAME
+
     run = Path(run)
-    pvd = run / "d3plot.pvd"
+    pvd = run / PVD_NAME
     if not pvd.exists():
         return []
     states = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())

@@ -37,7 +37,7 @@ def test_lsdyna_nodout_reader_reads_what_sphrun_wrote(short_run):
 def test_shape_metrics_initial_state(short_run):
     import meshio
 
-    first = meshio.read(sorted((short_run / "d3plot").glob("state_*.vtu"))[0])
+    first = meshio.read(sorted((short_run / "fields").glob("state_*.vtu"))[0])
     m = metrics.shape_metrics(first)
     assert m["final_length"] == pytest.approx(50.0, abs=1e-9)  # 0.5..49.5 centres +- half a spacing
     # outer surface of the cell-centred lattice: largest centre radius inside R = 5, plus half a pitch
@@ -58,8 +58,10 @@ def test_compare_against_itself_and_paper(short_run):
     assert res.exit_code == 0, res.output
     data = json.loads(res.stdout)
     for r in data:
-        assert set(r) == {"run", "quantity", "value", "ref_value", "error_pct"}
+        assert set(r) == {"run", "quantity", "value", "ref_value", "error_pct", "unit"}
         assert abs(r["error_pct"]) < 0.01  # the ASCII file only loses digits
+        assert r["unit"] == {"head_ux_max": "mm", "tail_ux_max": "mm"}.get(r["quantity"], "mm/s")  # CONTROL_UNITS
+    assert "head_vx_max [mm/s]" in md and "head_ux_max [mm]" in md
 
 
 def test_compare_bad_reference_is_a_user_error(short_run):
