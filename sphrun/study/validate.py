@@ -98,8 +98,10 @@ def run_case(case: dict, runs_dir: Path = RUNS, reuse: bool = False, log=print) 
         d = runs_dir / case["name"] / name
         if not (reuse and _finished(d)):
             log(f"[{case['name']}] running {name}: {_deck_label(spec)} {' '.join(spec.get('set', []))}")
-            api.run(deck_of(case, name, runs_dir), d, spec.get("set", []), fields=spec.get("fields", True),
-                    overwrite=True, command=f"sphrun validate {case['name']}")
+            res = api.run(deck_of(case, name, runs_dir), d, spec.get("set", []), fields=spec.get("fields", True),
+                          overwrite=True, command=f"sphrun validate {case['name']}")
+            if res.stop_reason == "interrupted":  # Ctrl-C / SIGTERM stops the command, not only this run
+                raise KeyboardInterrupt
         out[name] = d
     return out
 
@@ -274,7 +276,8 @@ def report(cases: list[dict], tables: list[dict], run_dirs: list[dict[str, Path]
     old = _sections(path.read_text()) if order and path.exists() else {}
     done = {c["name"] for c in cases}
     new = {c["name"]: _case_section(c, t, d, path) for c, t, d in zip(cases, tables, run_dirs)}
-    for case in order or cases:
+    names = {c["name"] for c in order or ()}
+    for case in list(order or cases) + [c for c in cases if order and c["name"] not in names]:
         if case["name"] in done:
             lines += new[case["name"]]
         elif case.get("title", case["name"]) in old:

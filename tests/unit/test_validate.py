@@ -61,3 +61,23 @@ def test_generated_deck_of_a_case(tmp_path):
     bad = {"name": "gen", "runs": {"c": {"generate": ["validation/cases/tensile_block.py", "--mode", "shear"]}}}
     with pytest.raises(DeckError, match="tensile_block.py failed"):
         V.deck_of(bad, "c", runs_dir=tmp_path)
+
+
+def test_an_interrupted_run_stops_the_validate_command(tmp_path, monkeypatch):
+    """Ctrl-C or SIGTERM during a case's run ends that run 'interrupted'; validate must stop there, not go
+    on to the next run (it did: a SIGTERM'd validate ran its next case)."""
+    from types import SimpleNamespace
+
+    from sphrun import api
+
+    calls = []
+
+    def fake_run(deck, outdir, *a, **k):
+        calls.append(outdir)
+        return SimpleNamespace(stop_reason="interrupted")
+
+    monkeypatch.setattr(api, "run", fake_run)
+    case = {"name": "two", "runs": {"a": {"deck": "decks/elastic_bar.yaml"}, "b": {"deck": "decks/elastic_bar.yaml"}}}
+    with pytest.raises(KeyboardInterrupt):
+        V.run_case(case, runs_dir=tmp_path, log=lambda m: None)
+    assert len(calls) == 1
