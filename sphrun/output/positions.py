@@ -13,6 +13,8 @@ states written so far (time, file) and their cadence. :func:`resume_writers` put
 * field states numbered after the dump's ones that the previous run.json lists (so sphrun wrote
   them) are removed and the .pvd is rewritten with the dump's states; the continued run writes the
   next ones under the same numbers as an uninterrupted run;
+* the LS-DYNA d3plot family (when the deck writes one) is checked like the histories, its last member cut
+  back to the dump's state count and later members the previous run.json lists removed;
 * the dumps the previous run.json lists stay sphrun's (the keep policy of :mod:`.d3dump` applies).
 """
 
@@ -52,7 +54,16 @@ def writer_positions(w) -> dict:
         f = w.fields
         fields = {"k": w.field_cadence.k, "states": [[t, rel] for t, rel in f.states],
                   "last_cycle": f.last_cycle, "last_time": f.last_time}
-    return {"histories": hist, "fields": fields}
+    d3 = None
+    if getattr(w, "d3plot", None) is not None:
+        d = w.d3plot
+        # the last state member without its end mark: the next state is written over it
+        files = {m.relative_to(w.outdir).as_posix(): list(_digest(m, d._member_bytes - 4 if k == len(d.members) - 1
+                                                                   and k > 0 else None))
+                 for k, m in enumerate(d.members)}
+        d3 = {"members": [m.relative_to(w.outdir).as_posix() for m in d.members], "member_bytes": d._member_bytes,
+              "nstates": d.nstates, "files": files}
+    return {"histories": hist, "fields": fields, "d3plot": d3}
 
 
 def _refuse(message: str, expected: str):
@@ -68,18 +79,24 @@ def resume_writers(w, pos: dict, listed: list[str]) -> None:
     if (w.fields is None) != (pos["fields"] is None):
         _refuse("the dumped run " + ("wrote" if pos["fields"] is not None else "did not write")
                 + " field states; --no-fields must be given as it was", "the same --no-fields choice")
-    for h in w.histories:  # check everything before changing anything
-        for rel, (size, sha) in pos["histories"][h.name]["files"].items():
-            p = w.outdir / rel
-            try:
-                n, got = _digest(p, size)
-            except OSError as exc:
-                _refuse(f"{p}: {exc.strerror or exc}; the run to continue is not in this output directory",
-                        "-o the output directory of the dumped run")
-            if n < size or got != sha:
-                _refuse(f"{p} no longer holds what it held at the dump ("
-                        + (f"{n} bytes of {size}" if n < size else "its content changed") + ")",
-                        "the history files as the dumped run left them")
+    d3 = pos.get("d3plot")
+    if (getattr(w, "d3plot", None) is None) != (d3 is None):
+        _refuse("the dumped run " + ("wrote" if d3 is not None else "did not write")
+                + " an LS-DYNA d3plot; the deck's *DATABASE_BINARY_D3PLOT and --no-fields must be as they were",
+                "the deck and --no-fields choice of the dumped run")
+    checks = [(rel, size, sha) for h in w.histories for rel, (size, sha) in pos["histories"][h.name]["files"].items()]
+    checks += [(rel, size, sha) for rel, (size, sha) in (d3 or {}).get("files", {}).items()]
+    for rel, size, sha in checks:  # check everything before changing anything
+        p = w.outdir / rel
+        try:
+            n, got = _digest(p, size)
+        except OSError as exc:
+            _refuse(f"{p}: {exc.strerror or exc}; the run to continue is not in this output directory",
+                    "-o the output directory of the dumped run")
+        if n < size or got != sha:
+            _refuse(f"{p} no longer holds what it held at the dump ("
+                    + (f"{n} bytes of {size}" if n < size else "its content changed") + ")",
+                    "the history files as the dumped run left them")
     for h in w.histories:
         rec = pos["histories"][h.name]
         for rel, (size, _) in rec["files"].items():
@@ -105,6 +122,20 @@ def resume_writers(w, pos: dict, listed: list[str]) -> None:
             atomic_text(f.pvd, _pvd(f.states))
         else:
             f.pvd.unlink(missing_ok=True)
+    if d3 is not None:  # the d3plot family back to the dump: later states and members removed
+        d = w.d3plot
+        d.members = [w.outdir / rel for rel in d3["members"]]
+        d._member_bytes, d.nstates = int(d3["member_bytes"]), int(d3["nstates"])
+        if len(d.members) > 1:  # cut back to the dump's last state and close it with the end mark again
+            from .d3plot import END_MARK
+
+            os.truncate(d.members[-1], d._member_bytes - 4)
+            with open(d.members[-1], "ab") as fh:
+                fh.write(END_MARK.tobytes())
+        keep = set(d3["members"])
+        for rel in listed:
+            if (rel == "d3plot" or (rel.startswith("d3plot") and rel[6:].isdigit())) and rel not in keep:
+                (w.outdir / rel).unlink(missing_ok=True)
     w.dumps.adopt(listed)
     w.runlog.opened = w.runlog.path.exists()
     w.resumed = pos

@@ -470,7 +470,7 @@ def test_writer_errors_recorded_not_masking(mixed, tmp_path):
         w2.close(st2, "endtim")  # a finished run must not hide a lost output
     doc2 = json.loads((out2 / "run.json").read_text())  # nor may run.json call it finished (issue #18)
     assert doc2["stop_reason"] == "error" and doc2["termination"]["normal"] is False
-    assert doc2["message"].startswith("the run reached its end") and "d3plot:" in doc2["message"]
+    assert doc2["message"].startswith("the run reached its end") and "fields:" in doc2["message"]
 
 
 # ----------------------------------------------------------------------------------------------------
