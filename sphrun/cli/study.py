@@ -1,0 +1,166 @@
+"""``sphrun sweep`` and ``sphrun calibrate``: thin click commands over :mod:`sphrun.study.sweep` and
+:mod:`sphrun.study.calibrate`, with a rich progress view (done / running / failed, ETA) on stderr.
+
+Exit codes of ``sweep``: 0 when every variant finished, 3 when any failed (its row says why; the
+table is written all the same), 2 for a mistake in the command itself (nothing run), 130 on Ctrl-C
+(the unfinished tasks cancelled, the table of the finished ones written).
+"""
+
+from __future__ import annotations
+
+import sys
+from pathlib import Path
+
+import click
+
+from .console import console_out
+
+_COMMON = [
+    click.option("--set", "sets", multiple=True, metavar="CARD.FIELD=V", help="A fixed override of every variant."),
+    click.option("--param", "params", multiple=True, metavar="NAME=V[,V...]",
+                 help="A *PARAMETER: one value for every variant, or a list / START:STOP:COUNT range to vary."),
+    click.option("--endtim", type=float, default=None, help="Same as --set CONTROL_TERMINATION.ENDTIM=T."),
+    click.option("-o", "outdir", type=click.Path(file_okay=False), default=None, help="Output folder."),
+    click.option("--workers", type=int, default=None, help="Local worker processes (default: one per core)."),
+    click.option("--scheduler", default=None, metavar="ADDRESS", help="Use the running Dask cluster at ADDRESS."),
+    click.option("--threads-per-worker", "threads", type=int, default=1, show_default=True,
+                 help="Numba threads of each run."),
+    click.option("--dashboard-address", default="127.0.0.1:8787", show_default=True,
+                 help="Where a local cluster's dashboard listens."),
+    click.option("--no-fields", is_flag=True, help="Do not write field states (the final state is still written)."),
+    click.option("--lenient", is_flag=True, help="Warn instead of failing on physics sphrun does not implement."),
+    click.option("--quiet", is_flag=True, help="No progress view."),
+]
+
+
+def _common(f):
+    for opt in reversed(_COMMON):
+        f = opt(f)
+    return f
+
+
+class _Progress:
+    """The rich progress view of a study's tasks: done / running / failed and the ETA."""
+
+    def __init__(self, quiet: bool, label: str):
+        from rich.console import Console
+
+        self.err = Console(stderr=True, width=160 if not sys.stderr.isatty() else None)
+        self.quiet, self.label, self.bar, self.task = quiet, label, None, None
+        self.done = self.failed = self.running = 0
+
+    def __call__(self, kind: str, info: dict) -> None:
+        if kind == "start":
+            self.err.print(f"{self.label}: {info['total']} variants, {info['reused']} finished already, "
+                           f"{info['to_run']} task{'s' if info['to_run'] != 1 else ''} to run", highlight=False)
+            if not self.quiet and info["to_run"]:
+                self._start(info["to_run"])
+        elif kind == "done":
+            self.done += 1
+            if info.get("status") != "finished":
+                self.failed += 1
+                self.err.print(f"  {info['name']}: {info.get('stop_reason')}: {info.get('message', '')}", highlight=False)
+        elif kind == "tick":
+            self.running = info["running"]
+        elif kind == "round":
+            self.err.print(f"round {info['round']}: {info['tasks']} tasks, best so far {info['best']:.6g}", highlight=False)
+        if self.bar is not None and kind in ("done", "tick"):
+            self.bar.update(self.task, completed=self.done, done=self.done, running=self.running, failed=self.failed)
+
+    def _start(self, total: int) -> None:
+        from rich.progress import BarColumn, Progress, TextColumn, TimeRemainingColumn
+
+        if self.bar is None:
+            self.bar = Progress(TextColumn(self.label), BarColumn(),
+                                TextColumn("{task.fields[done]} done / {task.fields[running]} running / "
+                                           "{task.fields[failed]} failed"),
+                                TextColumn("ETA"), TimeRemainingColumn(), console=self.err, transient=False)
+            self.bar.start()
+            self.task = self.bar.add_task(self.label, total=total, done=0, running=0, failed=0)
+        else:
+            self.bar.update(self.task, total=(self.bar.tasks[0].total or 0) + total)
+
+    def stop(self) -> None:
+        if self.bar is not None:
+            self.bar.stop()
+
+
+@click.command("sweep")
+@click.argument("deck", type=click.Path(dir_okay=False))
+@click.option("--vary", "varies", multiple=True, metavar="CARD.FIELD=V1,V2|START:STOP:COUNT",
+              help="A varied field: a list, or COUNT values from START to STOP (ends included).")
+@click.option("--zip", "zipped", is_flag=True, help="Pair the --vary lists instead of their cartesian product.")
+@click.option("--ref", default=None, help="Reference of the error table: a run folder, a stored reference, an "
+              "LS-DYNA nodout, or a deck (run once more with --endtim).")
+@click.option("--quantity", "quantities", multiple=True, help="Quantities of the error table (default: the paper's four).")
+@_common
+def sweep_cmd(deck, varies, zipped, ref, quantities, sets, params, endtim, outdir, workers, scheduler, threads,
+              dashboard_address, no_fields, lenient, quiet):
+    """Run every variant of a deck on dask.distributed and tabulate their metrics."""
+    from ..study import cluster, variants
+    from ..study import sweep as S
+
+    cluster.require("sweep")
+    fixed_sets, fixed_params, dims = _split(varies, sets, params)
+    study = S.Study(Path(deck).resolve(), Path(outdir or Path(deck).stem + ".sweep").resolve(),
+                    variants.expand(dims, zipped, fixed_sets, fixed_params), [d.key for d in dims], threads,
+                    not no_fields, lenient, endtim, ref, list(quantities) or None, " ".join(["sphrun", *sys.argv[1:]]))
+    _check_deck(deck)
+    progress = _Progress(quiet, "sweep")
+    with cluster.connect(workers, scheduler, threads, dashboard_address) as (client, desc):
+        progress.err.print(desc, highlight=False)
+        try:
+            doc = S.run_sweep(study, client, progress)
+        finally:
+            progress.stop()
+    _print_sweep(doc, study)
+    if any(r.get("status") != "finished" for r in doc["variants"]):
+        raise SystemExit(3)
+
+
+def _split(varies, sets, params):
+    """(fixed --set specs, fixed --param values, the varied dimensions) of the command line."""
+    from ..errors import DeckError, Where
+    from ..study import variants
+
+    dims = variants.parse_dimensions(list(varies), list(params))
+    fixed_params = {d.key: variants.variant([d], [d.values[0]], [], {}).params[d.key]
+                    for d in dims if d.option == "--param" and len(d.values) == 1}
+    dims = [d for d in dims if not (d.option == "--param" and len(d.values) == 1)]
+    if not dims:
+        raise DeckError("nothing is varied", Where("--vary"), expected="at least one --vary CARD.FIELD=V1,V2 "
+                        "or --param NAME=V1,V2")
+    return list(sets), fixed_params, dims
+
+
+def _check_deck(deck: str) -> None:
+    from ..errors import DeckError, Where
+
+    if not Path(deck).is_file():
+        raise DeckError(f"deck {deck} does not exist", Where(deck), expected="a .k or .yaml deck file")
+
+
+def _print_sweep(doc: dict, study) -> None:
+    from rich.table import Table
+
+    from ..post.metrics import QUANTITIES
+    from ..study.sweep import _cell, columns
+
+    metrics, errq = columns(doc)
+    q = [k for k in (study.quantities or QUANTITIES) if k in metrics]
+    t = Table(title=f"sphrun sweep: {study.outdir}", title_justify="left")
+    for h in ["variant", "status", "wall [s]", *q, *(f"{k} Er.[%]" for k in errq)]:
+        left = h in ("variant", "status")
+        t.add_column(h, justify="left" if left else "right", no_wrap=left)
+    for r in doc["variants"]:
+        st = r.get("status", "") + (f" ({r.get('stop_reason')})" if r.get("status") == "failed" else "")
+        err = r.get("error_pct") or {}
+        t.add_row(r["name"], st, _cell(r.get("wall_s")), *(_cell(r.get("metrics", {}).get(k)) for k in q),
+                  *("-" if err.get(k) is None else f"{err[k]:+.2f}" for k in errq))
+    con = console_out()
+    con.print(t)
+    tm = doc.get("timing")
+    if tm and tm["variants_run"]:
+        con.print(f"wall time {tm['wall_s']:.1f} s for {tm['variants_run']} runs (their own wall times add up to "
+                  f"{tm['serial_sum_wall_s']:.1f} s)", highlight=False)
+    click.echo("wrote " + ", ".join(str(study.outdir / f) for f in ("sweep.csv", "sweep.md", "sweep.json")), err=True)
