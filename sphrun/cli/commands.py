@@ -12,7 +12,7 @@ from ..errors import SphrunError
 from .console import console_out
 from .kernels import kernels as kernels_cmd
 from .render import render_error
-from .study import sweep_cmd
+from .study import calibrate_cmd, sweep_cmd
 
 
 @click.group(context_settings={"help_option_names": ["-h", "--help"]})
@@ -283,6 +283,7 @@ def _params(items: tuple[str, ...]) -> dict:
 
 cli.add_command(kernels_cmd)
 cli.add_command(sweep_cmd)
+cli.add_command(calibrate_cmd)
 
 
 def main(argv: list[str] | None = None) -> int:

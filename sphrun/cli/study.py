@@ -164,3 +164,78 @@ def _print_sweep(doc: dict, study) -> None:
         con.print(f"wall time {tm['wall_s']:.1f} s for {tm['variants_run']} runs (their own wall times add up to "
                   f"{tm['serial_sum_wall_s']:.1f} s)", highlight=False)
     click.echo("wrote " + ", ".join(str(study.outdir / f) for f in ("sweep.csv", "sweep.md", "sweep.json")), err=True)
+
+
+@click.command("calibrate")
+@click.argument("deck", type=click.Path(dir_okay=False))
+@click.option("--ref", required=True, help="Reference: a run folder (e.g. sphrun's FEM), a stored reference, an LS-DYNA "
+              "nodout, or a deck (run once more with --endtim).")
+@click.option("--vary", "varies", multiple=True, metavar="CARD.FIELD=V1,V2|LOW:HIGH",
+              help="A discrete choice (list or START:STOP:COUNT) or a continuous interval LOW:HIGH.")
+@click.option("--objective", required=True, metavar="METRIC[:WEIGHT],...",
+              help="Minimise the weighted sum of |error %| of these metrics against the reference.")
+@click.option("--rounds", type=click.IntRange(1), default=4, show_default=True,
+              help="Rounds (generations of differential evolution, the first population included).")
+@click.option("--population", type=click.IntRange(1), default=8, show_default=True,
+              help="Variants per round (at least 5).")
+@click.option("--seed", type=int, default=0, show_default=True, help="Seed of the search.")
+@_common
+def calibrate_cmd(deck, ref, varies, objective, rounds, population, seed, sets, params, endtim, outdir, workers,
+                  scheduler, threads, dashboard_address, no_fields, lenient, quiet):
+    """Search discrete and continuous deck choices that minimise the error against a reference."""
+    from ..study import calibrate as K
+    from ..study import cluster, variants
+    from ..study import sweep as S
+
+    cluster.require("calibrate", ("distributed", "scipy"))
+    dims = variants.parse_dimensions(list(varies), list(params), continuous_ok=True)
+    fixed_params = {d.key: variants.variant([d], [d.values[0]], [], {}).params[d.key]
+                    for d in dims if d.option == "--param" and not d.continuous and len(d.values) == 1}
+    dims = [d for d in dims if d.continuous or len(d.values) > 1]
+    if not dims:
+        from ..errors import DeckError, Where
+
+        raise DeckError("nothing to calibrate", Where("--vary"),
+                        expected="at least one --vary CARD.FIELD=V1,V2 (choices) or CARD.FIELD=LOW:HIGH (interval)")
+    _check_deck(deck)
+    study = S.Study(Path(deck).resolve(), Path(outdir or Path(deck).stem + ".calibrate").resolve(), [],
+                    [d.key for d in dims], threads, not no_fields, lenient, endtim, ref, None,
+                    " ".join(["sphrun", *sys.argv[1:]]))
+    search = K.Search(study, dims, list(sets), fixed_params, K.parse_objective(objective), rounds, population, seed)
+    if S.reference_job(study) is None:  # a folder or stored reference: checked before any cluster starts
+        K.resolve_reference(search, None, None)
+    progress = _Progress(quiet, "calibrate")
+    with cluster.connect(workers, scheduler, threads, dashboard_address) as (client, desc):
+        progress.err.print(desc, highlight=False)
+        try:
+            doc = K.calibrate(search, client, progress)
+        finally:
+            progress.stop()
+    _print_ranking(doc, study.outdir)
+
+
+def _print_ranking(doc: dict, outdir: Path) -> None:
+    from rich.table import Table
+
+    keys = [d["key"] for d in doc["dimensions"]]
+    metrics = [o["metric"] for o in doc["objective"]]
+    t = Table(title=f"sphrun calibrate: ranking against {doc['reference']['label']}", title_justify="left")
+    for h in ["rank", "variant", *keys, "J [%]", *(f"{m} Er.[%]" for m in metrics)]:
+        t.add_column(h, justify="left" if h == "variant" else "right", no_wrap=h == "variant")
+    for i, m in enumerate(doc["ranking"][:10], 1):
+        t.add_row(str(i), m["name"], *(str(m["values"][k]) for k in keys), f"{m['objective']:.4g}",
+                  *(f"{m['error_pct'][k]:+.2f}" for k in metrics))
+    con = console_out()
+    con.print(t)
+    for f in doc["failed"]:
+        con.print(f"failed: {f['name']}: {f['stop_reason']}: {f['message']}", highlight=False)
+    o = doc["optimiser"]
+    con.print(f"{o['method']}: {o['rounds']} rounds of {o['population']}, {doc['runs']} runs, {doc['wall_s']:.1f} s "
+              f"({o['message']})", highlight=False)
+    if doc["best"] is None:
+        click.echo("no variant finished: no best deck written", err=True)
+        raise SystemExit(3)
+    files = ["best.k", "best.yaml", "calibrate.json", "calibrate.md"] + (["convergence.png"] if doc.get("convergence_plot") else [])
+    click.echo("best: " + doc["best"]["name"] + "; wrote " + ", ".join(str(outdir / f) for f in files), err=True)
+    if not doc.get("convergence_plot"):
+        click.echo("no convergence plot: matplotlib is not installed (pip install 'sphrun[plot]')", err=True)

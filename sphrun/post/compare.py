@@ -71,6 +71,12 @@ def reference(ref: str, names: dict[int, str] | None = None) -> tuple[str, dict]
                     Where("--ref"), expected="a run directory, validation/references/NAME.json, or an LS-DYNA nodout")
 
 
+def errors(values: dict, ref_values: dict, quantities) -> dict:
+    """100·(value − ref)/ref per quantity; None where either is missing or the reference is 0."""
+    return {k: (100.0 * (values[k] - ref_values[k]) / ref_values[k]
+                if values.get(k) is not None and ref_values.get(k) else None) for k in quantities}
+
+
 def compare(runs: list[str], ref: str, quantities: list[str] | None = None, paper: bool = False) -> dict:
     """The table as data: {'quantities', 'ref': (label, values), 'rows': [...], 'paper': {...}}."""
     q = list(quantities or metrics.QUANTITIES)
@@ -86,8 +92,7 @@ def compare(runs: list[str], ref: str, quantities: list[str] | None = None, pape
     rows = []
     for r in run_paths:
         vals = metrics.run_metrics(r)
-        err = {k: (100.0 * (vals[k] - ref_vals[k]) / ref_vals[k]
-                   if k in vals and k in ref_vals and ref_vals[k] else None) for k in q}
+        err = errors(vals, ref_vals, q)
         rows.append({"run": _label(r), "path": str(r), "values": {k: vals.get(k) for k in q}, "error_pct": err})
     return {"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
             "rows": rows, "paper": paper_rows() if paper else {}}

@@ -139,13 +139,14 @@ def reusable(job: dict, prev: dict | None) -> bool:
             and [r.get("set") for r in meta.get("overrides", [])] == job["sets"])
 
 
-def claim_outdir(outdir: Path) -> None:
-    """OUTDIR must be new, empty, or a sweep folder (holding sweep.json); nothing else is touched."""
+def claim_outdir(outdir: Path, marker: str = "sweep.json") -> None:
+    """OUTDIR must be new, empty, or a study folder (holding ``marker``); nothing else is touched."""
+    command = marker.split(".")[0]
     if outdir.exists() and not outdir.is_dir():
-        raise DeckError(f"{outdir} is a file", Where(str(outdir)), expected="a directory for the sweep")
-    if outdir.is_dir() and any(outdir.iterdir()) and not (outdir / "sweep.json").exists():
-        raise DeckError(f"{outdir} is not empty and holds no sweep.json: not a folder sphrun sweep wrote",
-                        Where(str(outdir)), expected="a new or empty -o OUTDIR, or the folder of an earlier sweep")
+        raise DeckError(f"{outdir} is a file", Where(str(outdir)), expected=f"a directory for the {command}")
+    if outdir.is_dir() and any(outdir.iterdir()) and not (outdir / marker).exists():
+        raise DeckError(f"{outdir} is not empty and holds no {marker}: not a folder sphrun {command} wrote",
+                        Where(str(outdir)), expected=f"a new or empty -o OUTDIR, or the folder of an earlier {command}")
     outdir.mkdir(parents=True, exist_ok=True)
 
 
@@ -168,7 +169,7 @@ def run_sweep(study: Study, client, on_event=None) -> dict:
             records[v.name] = {"name": v.name, "outdir": job["outdir"], "reused": True, **folder_record(job["outdir"])}
         else:
             jobs.append(job)
-    ref_job = _reference_job(study)
+    ref_job = reference_job(study)
     if ref_job is not None and not reusable(ref_job, prev.get("reference")):
         jobs.append(ref_job)
     doc = document(study, records, None, status="running")
@@ -189,7 +190,7 @@ def run_sweep(study: Study, client, on_event=None) -> dict:
     return doc
 
 
-def _reference_job(study: Study) -> dict | None:
+def reference_job(study: Study) -> dict | None:
     if study.ref is None or Path(study.ref).suffix.lower() not in DECK_SUFFIXES or not Path(study.ref).is_file():
         return None
     ref = Variant("reference", [], {})
@@ -269,7 +270,7 @@ def _errors(study: Study, rows: list[dict], ref_rec: dict | None) -> dict:
     from ..post import compare as C
 
     ref = study.ref
-    if ref_rec is not None or _reference_job(study) is not None:
+    if ref_rec is not None or reference_job(study) is not None:
         ref_dir = study.outdir / "reference"
         if ref_rec is not None and ref_rec.get("status") != "finished":
             return {"ref": ref, "error": f"the reference run failed: {ref_rec.get('stop_reason')}: {ref_rec.get('message')}"}

@@ -131,8 +131,7 @@ def table(case: dict, run_dirs: dict[str, Path]) -> dict:
         if name == ref:
             continue
         vals = metrics.run_metrics(d)
-        err = {k: (100.0 * (vals[k] - ref_vals[k]) / ref_vals[k]
-                   if vals.get(k) is not None and ref_vals.get(k) else None) for k in q}
+        err = C.errors(vals, ref_vals, q)
         rows.append({"run": C._label(d), "path": str(d), "values": {k: vals.get(k) for k in q},
                      "error_pct": err})
     return {"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
