@@ -241,3 +241,79 @@ def test_lost_worker_is_a_failed_row():
     rec = _result(Lost(), {"name": "x", "outdir": "/nowhere/x"})
     assert (rec["status"], rec["stop_reason"], rec["exit_code"]) == ("failed", "worker lost", 3)
     assert rec["message"].startswith("KilledWorker")
+
+
+# ------------------------------------------------------------------------------------------------
+# sphrun calibrate
+
+CAL = ["--vary", "CONTROL_SPH.FORM=0,2", "--vary", "SECTION_SPH.CSLH=1.1:1.3",
+       "--objective", "head_vx_max,tail_vx_max:2", "--rounds", "3", "--population", "6", "--seed", "3"]
+
+
+def test_calibrate_search_ranking_best_deck_and_resume(tmp_path, warm):
+    from sphrun.deck import load_deck
+
+    ref = tmp_path / "ref"
+    assert main(["run", DECK, "-o", str(ref), "--set", "SPHRUN_SPH_CYLINDER.PITCH=2.5", "--set", "SECTION_SPH.CSLH=1.2",
+                 "--endtim", "3e-5", "--no-fields", "--threads", "1", "--quiet"]) == 0
+    out = tmp_path / "cal"
+    cmd = ["calibrate", DECK, "--ref", str(ref), *CAL, *SMALL, "-o", str(out), *LOCAL]
+    assert main(cmd) == 0
+    doc = json.loads((out / "calibrate.json").read_text())
+    assert doc["optimiser"]["method"] == "scipy.optimize.differential_evolution"
+    assert 1 <= len(doc["rounds"]) <= 3 and all(len(r["members"]) == 6 for r in doc["rounds"])
+    ref_m = run_metrics(ref)
+    for r in doc["rounds"]:
+        for m in r["members"]:
+            form, cslh = m["values"]["CONTROL_SPH.FORM"], m["values"]["SECTION_SPH.CSLH"]
+            assert form in ("0", "2") and 1.1 <= float(cslh) <= 1.3 and cslh == f"{float(cslh):.6g}"
+            got = run_metrics(out / m["name"])
+            e = {k: 100.0 * (got[k] - ref_m[k]) / ref_m[k] for k in ("head_vx_max", "tail_vx_max")}
+            assert m["objective"] == abs(e["head_vx_max"]) + 2 * abs(e["tail_vx_max"])
+    best_so_far = [r["best"] for r in doc["rounds"]]
+    assert best_so_far == sorted(best_so_far, reverse=True)
+    objs = [m["objective"] for m in doc["ranking"]]
+    assert objs == sorted(objs) and doc["best"]["name"] == doc["ranking"][0]["name"]
+    assert doc["best"]["objective"] == min(m["objective"] for r in doc["rounds"] for m in r["members"])
+    k, y = load_deck(out / "best.k"), load_deck(out / "best.yaml")
+    assert k.canonical() == y.canonical()
+    sec = next(e for e in k.entries if e.keyword == "SECTION_SPH")
+    assert sec["CSLH"] == float(doc["best"]["values"]["SECTION_SPH.CSLH"])
+    assert api.check(out / "best.k")["form"] == int(doc["best"]["values"]["CONTROL_SPH.FORM"])
+    assert (out / "convergence.png").read_bytes()[:8] == b"\x89PNG\r\n\x1a\n"
+    assert "| 1 | " + doc["best"]["name"] in (out / "calibrate.md").read_text()
+
+    assert main(cmd) == 0  # resumed: every variant's folder is finished, nothing runs again
+    again = json.loads((out / "calibrate.json").read_text())
+    assert again["runs"] == 0 and again["ranking"] == doc["ranking"]
+
+
+def test_calibrate_refuses_before_any_cluster(tmp_path, capsys, warm):
+    ref = tmp_path / "ref"
+    assert main(["run", DECK, "-o", str(ref), *SMALL, "--threads", "1", "--quiet"]) == 0
+    base = ["calibrate", DECK, "--ref", str(ref), "--vary", "SECTION_SPH.CSLH=1.1:1.3", "-o", str(tmp_path / "c")]
+    assert main(base + ["--objective", "head_vx_max,nonsense_metric"]) == 2
+    err = capsys.readouterr().err
+    assert "has no (non-zero) nonsense_metric" in err and "head_ux_max" in err
+    assert main(base + ["--objective", "head_vx_max:-1"]) == 2
+    assert "positive weights" in capsys.readouterr().err
+    assert not (tmp_path / "c").exists()
+
+
+def test_calibrate_without_dist_extra(monkeypatch, capsys, tmp_path):
+    monkeypatch.setitem(sys.modules, "scipy", None)
+    assert main(["calibrate", DECK, "--ref", "x", "--vary", "SECTION_SPH.CSLH=1:2", "--objective", "head_ux_max"]) == 2
+    assert "pip install 'sphrun[dist]'" in capsys.readouterr().err
+
+
+def test_best_deck_inlines_an_overridden_include(tmp_path):
+    from sphrun.deck import load_deck
+    from sphrun.study.calibrate import write_best
+
+    write_best(Path(DECK), ["MAT_PLASTIC_KINEMATIC.SIGY=300.0", "SECTION_SPH.CSLH=1.3"], {}, tmp_path)
+    text = (tmp_path / "best.k").read_text()
+    assert "*INCLUDE" not in text and "*MAT_PLASTIC_KINEMATIC" in text
+    d = load_deck(tmp_path / "best.yaml")
+    assert next(e for e in d.entries if e.keyword == "MAT_PLASTIC_KINEMATIC")["SIGY"] == 300.0
+    write_best(Path(DECK), ["SECTION_SPH.CSLH=1.3"], {}, tmp_path)
+    assert "*INCLUDE" in (tmp_path / "best.k").read_text()
