@@ -106,31 +106,41 @@ def sweep_cmd(deck, varies, zipped, ref, quantities, sets, params, endtim, outdi
                     variants.expand(dims, zipped, fixed_sets, fixed_params), [d.key for d in dims], threads,
                     not no_fields, lenient, endtim, ref, list(quantities) or None, " ".join(["sphrun", *sys.argv[1:]]))
     _check_deck(deck)
-    progress = _Progress(quiet, "sweep")
-    with cluster.connect(workers, scheduler, threads, dashboard_address) as (client, desc):
-        progress.err.print(desc, highlight=False)
-        try:
-            doc = S.run_sweep(study, client, progress)
-        finally:
-            progress.stop()
+    doc = _on_cluster("sweep", quiet, (workers, scheduler, threads, dashboard_address),
+                      lambda client, progress: S.run_sweep(study, client, progress))
     _print_sweep(doc, study)
     if any(r.get("status") != "finished" for r in doc["variants"]):
         raise SystemExit(3)
 
 
-def _split(varies, sets, params):
-    """(fixed --set specs, fixed --param values, the varied dimensions) of the command line."""
+def _split(varies, sets, params, continuous_ok: bool = False):
+    """(fixed --set specs, fixed --param values, the varied dimensions) of the command line: a
+    ``--param`` of one value is fixed (and for calibrate, a ``--vary`` of one value too)."""
     from ..errors import DeckError, Where
     from ..study import variants
 
-    dims = variants.parse_dimensions(list(varies), list(params))
-    fixed_params = {d.key: variants.variant([d], [d.values[0]], [], {}).params[d.key]
-                    for d in dims if d.option == "--param" and len(d.values) == 1}
-    dims = [d for d in dims if not (d.option == "--param" and len(d.values) == 1)]
+    dims = variants.parse_dimensions(list(varies), list(params), continuous_ok)
+    fixed = [d for d in dims if not d.continuous and len(d.values) == 1
+             and (d.option == "--param" or continuous_ok)]
+    one = variants.variant(fixed, [d.values[0] for d in fixed], list(sets), {})
+    dims = [d for d in dims if d not in fixed]
     if not dims:
         raise DeckError("nothing is varied", Where("--vary"), expected="at least one --vary CARD.FIELD=V1,V2 "
-                        "or --param NAME=V1,V2")
-    return list(sets), fixed_params, dims
+                        "or --param NAME=V1,V2" + (" or an interval CARD.FIELD=LOW:HIGH" if continuous_ok else ""))
+    return one.sets, one.params, dims
+
+
+def _on_cluster(label: str, quiet: bool, where: tuple, work):
+    """``work(client, progress)`` on the cluster ``where`` = (workers, scheduler, threads, dashboard)."""
+    from ..study import cluster
+
+    progress = _Progress(quiet, label)
+    with cluster.connect(*where) as (client, desc):
+        progress.err.print(desc, highlight=False)
+        try:
+            return work(client, progress)
+        finally:
+            progress.stop()
 
 
 def _check_deck(deck: str) -> None:
@@ -184,33 +194,20 @@ def calibrate_cmd(deck, ref, varies, objective, rounds, population, seed, sets, 
                   scheduler, threads, dashboard_address, no_fields, lenient, quiet):
     """Search discrete and continuous deck choices that minimise the error against a reference."""
     from ..study import calibrate as K
-    from ..study import cluster, variants
+    from ..study import cluster
     from ..study import sweep as S
 
     cluster.require("calibrate", ("distributed", "scipy"))
-    dims = variants.parse_dimensions(list(varies), list(params), continuous_ok=True)
-    fixed_params = {d.key: variants.variant([d], [d.values[0]], [], {}).params[d.key]
-                    for d in dims if d.option == "--param" and not d.continuous and len(d.values) == 1}
-    dims = [d for d in dims if d.continuous or len(d.values) > 1]
-    if not dims:
-        from ..errors import DeckError, Where
-
-        raise DeckError("nothing to calibrate", Where("--vary"),
-                        expected="at least one --vary CARD.FIELD=V1,V2 (choices) or CARD.FIELD=LOW:HIGH (interval)")
+    fixed_sets, fixed_params, dims = _split(varies, sets, params, continuous_ok=True)
     _check_deck(deck)
     study = S.Study(Path(deck).resolve(), Path(outdir or Path(deck).stem + ".calibrate").resolve(), [],
                     [d.key for d in dims], threads, not no_fields, lenient, endtim, ref, None,
                     " ".join(["sphrun", *sys.argv[1:]]))
-    search = K.Search(study, dims, list(sets), fixed_params, K.parse_objective(objective), rounds, population, seed)
+    search = K.Search(study, dims, fixed_sets, fixed_params, K.parse_objective(objective), rounds, population, seed)
     if S.reference_job(study) is None:  # a folder or stored reference: checked before any cluster starts
         K.resolve_reference(search, None, None)
-    progress = _Progress(quiet, "calibrate")
-    with cluster.connect(workers, scheduler, threads, dashboard_address) as (client, desc):
-        progress.err.print(desc, highlight=False)
-        try:
-            doc = K.calibrate(search, client, progress)
-        finally:
-            progress.stop()
+    doc = _on_cluster("calibrate", quiet, (workers, scheduler, threads, dashboard_address),
+                      lambda client, progress: K.calibrate(search, client, progress))
     _print_ranking(doc, study.outdir)
 
 

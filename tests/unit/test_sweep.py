@@ -6,6 +6,7 @@ The deck is the paper's Taylor bar at a 2.5 mm pitch (240 particles) to 30 us: a
 
 from __future__ import annotations
 
+import importlib.util
 import json
 import math
 import os
@@ -22,7 +23,8 @@ from sphrun.cli import main
 from sphrun.errors import DeckError
 from sphrun.post.metrics import run_metrics
 
-pytest.importorskip("distributed")
+needs_dist = pytest.mark.skipif(importlib.util.find_spec("distributed") is None or importlib.util.find_spec("scipy") is None,
+                                reason="the dist extra is not installed (pip install -e '.[dist]')")
 
 ROOT = Path(__file__).resolve().parents[2]
 DECK = str(ROOT / "decks" / "taylor_bar.yaml")
@@ -63,6 +65,7 @@ def warm(tmp_path_factory):
     assert main(["run", DECK, "-o", str(d / "w"), *SMALL, "--threads", "1", "--quiet"]) == 0
 
 
+@needs_dist
 def test_local_sweep_equals_serial_runs_and_resumes(tmp_path, warm):
     out = tmp_path / "sw"
     assert main(["sweep", DECK, *VARY, *SMALL, "-o", str(out), *LOCAL]) == 0
@@ -95,6 +98,7 @@ def test_local_sweep_equals_serial_runs_and_resumes(tmp_path, warm):
     assert [v["metrics"] for v in again["variants"]] == [v["metrics"] for v in doc["variants"]]
 
 
+@needs_dist
 def test_bad_override_fails_alone_and_cluster_is_local(tmp_path, warm):
     from sphrun.study import cluster, variants
     from sphrun.study import sweep as S
@@ -126,6 +130,7 @@ def _free_port() -> int:
         return s.getsockname()[1]
 
 
+@needs_dist
 def test_scheduler_started_separately(tmp_path, warm):
     dask = str(Path(sys.executable).parent / "dask")
     port = _free_port()
@@ -227,6 +232,7 @@ def test_foreign_outdir_refused_untouched(tmp_path):
     assert [p.name for p in mine.iterdir()] == ["notes.txt"] and (mine / "notes.txt").read_text() == "keep"
 
 
+@needs_dist
 def test_lost_worker_is_a_failed_row():
     from distributed.scheduler import KilledWorker
 
@@ -250,6 +256,7 @@ CAL = ["--vary", "CONTROL_SPH.FORM=0,2", "--vary", "SECTION_SPH.CSLH=1.1:1.3",
        "--objective", "head_vx_max,tail_vx_max:2", "--rounds", "3", "--population", "6", "--seed", "3"]
 
 
+@needs_dist
 def test_calibrate_search_ranking_best_deck_and_resume(tmp_path, warm):
     from sphrun.deck import load_deck
 
@@ -288,6 +295,7 @@ def test_calibrate_search_ranking_best_deck_and_resume(tmp_path, warm):
     assert again["runs"] == 0 and again["ranking"] == doc["ranking"]
 
 
+@needs_dist
 def test_calibrate_refuses_before_any_cluster(tmp_path, capsys, warm):
     ref = tmp_path / "ref"
     assert main(["run", DECK, "-o", str(ref), *SMALL, "--threads", "1", "--quiet"]) == 0
