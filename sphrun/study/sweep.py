@@ -176,10 +176,12 @@ def run_sweep(study: Study, client, on_event=None) -> dict:
     write_tables(study, doc)
     emit("start", {"total": len(study.variants), "reused": len(records), "to_run": len(jobs)})
     t0 = time.perf_counter()
+    ran: dict[str, dict] = {}
     try:
-        ran = gather(client, jobs, emit)
-    except KeyboardInterrupt:
-        doc = document(study, records, None, status="interrupted", wall_s=time.perf_counter() - t0)
+        gather(client, jobs, emit, ran)
+    except KeyboardInterrupt:  # the finished variants' rows are kept, the others are "not run"
+        ran.pop("reference", None)
+        doc = document(study, {**records, **ran}, None, status="interrupted")
         write_tables(study, doc)
         raise
     ref_rec = ran.pop("reference", None) if ref_job is not None else None
@@ -197,14 +199,15 @@ def reference_job(study: Study) -> dict | None:
     return study.job(ref, deck=Path(study.ref).resolve(), folder=study.outdir / "reference")
 
 
-def gather(client, jobs: list[dict], emit) -> dict[str, dict]:
-    """Submit one task per job and collect the records as they finish; Ctrl-C cancels the rest."""
+def gather(client, jobs: list[dict], emit, out: dict | None = None) -> dict[str, dict]:
+    """Submit one task per job and collect the records (into ``out``) as they finish; Ctrl-C cancels
+    the rest."""
     from distributed import wait
 
     futures = {client.submit(run_variant, j, key=f"sphrun-{j['name']}-{time.time_ns()}", pure=False, retries=0): j
                for j in jobs}
     pending = set(futures)
-    out: dict[str, dict] = {}
+    out = {} if out is None else out
     try:
         while pending:
             try:

@@ -35,6 +35,7 @@ RUNS = ROOT / "validation" / "runs"
 REFS = ROOT / "validation" / "references"
 FIGS = ROOT / "validation" / "figures"
 REPORT = ROOT / "validation" / "report.md"
+STUDIES = ROOT / "validation" / "studies"
 
 
 def load_case(name_or_path: str) -> dict:
@@ -257,9 +258,33 @@ def report(cases: list[dict], tables: list[dict], run_dirs: list[dict[str, Path]
         lines += _plots(case, dirs, Path(path).parent / "figures") + [""]
         if case.get("discussion"):
             lines += [case["discussion"].strip(), ""]
+    lines += studies_section(Path(path).parent / "studies")
     text = "\n".join(lines)
     path.write_text(text)
     return text
+
+
+def studies_section(studies: Path = STUDIES) -> list[str]:
+    """The report's section on the sweep studies: per ``validation/studies/NAME.yaml`` (title,
+    description, command, discussion) a link to ``NAME.md``, the sweep.md that command wrote (the
+    run folders stay in validation/runs/, not committed)."""
+    specs = sorted(Path(studies).glob("*.yaml"))
+    if not specs:
+        return []
+    lines = ["## Studies (`sphrun sweep`)", "",
+             "Each study is one `sphrun sweep` command on a local Dask cluster (docs/studies.md); its table is the "
+             "`sweep.md` the command wrote, copied next to the study's description.", ""]
+    for p in specs:
+        spec = yaml.safe_load(p.read_text())
+        table = p.with_suffix(".md")
+        lines += [f"### {spec['title']}", ""]
+        if spec.get("description"):
+            lines += [spec["description"].strip(), ""]
+        lines += ["```bash", spec["command"].strip(), "```", "",
+                  f"Table: [studies/{table.name}](studies/{table.name})" + ("" if table.exists() else " (not run yet)"), ""]
+        if spec.get("discussion"):
+            lines += [spec["discussion"].strip(), ""]
+    return lines
 
 
 def validate(names: list[str] | None = None, reuse: bool = False, store_refs: bool = False, log=print) -> str:

@@ -113,6 +113,19 @@ def test_bad_override_fails_alone_and_cluster_is_local(tmp_path, warm):
         ips = listening([os.getpid()])
         assert ips and set(ips) == {"127.0.0.1"}
         doc = S.run_sweep(study, client, lambda k, i: events.append((k, i)))
+
+        def ctrl_c(kind, info):
+            if kind == "tick":
+                raise KeyboardInterrupt
+
+        stopped = S.Study(Path(DECK), tmp_path / "stop", variants.expand(
+            variants.parse_dimensions(["SECTION_SPH.CSLH=1.15,1.25,1.35,1.45"], []), False, fixed, {}), endtim=3e-5)
+        with pytest.raises(KeyboardInterrupt):
+            S.run_sweep(stopped, client, ctrl_c)
+        halted = json.loads((tmp_path / "stop" / "sweep.json").read_text())
+        assert halted["status"] == "interrupted" and len(halted["variants"]) == 4
+        assert {v["status"] for v in halted["variants"]} <= {"finished", "failed", "not run"}
+        assert "not run" in {v["status"] for v in halted["variants"]}
     with pytest.raises(DeckError) as exc:
         api.build(DECK, fixed + ["SECTION_SPH.CSLH=abc"])
     ok, bad = doc["variants"]

@@ -54,3 +54,27 @@ def test_generated_deck_of_a_case(tmp_path):
     bad = {"name": "gen", "runs": {"c": {"generate": ["validation/cases/tensile_block.py", "--mode", "shear"]}}}
     with pytest.raises(DeckError, match="tensile_block.py failed"):
         V.deck_of(bad, "c", runs_dir=tmp_path)
+
+
+def test_studies_section_lists_each_study_with_its_command(tmp_path):
+    (tmp_path / "b_forms.yaml").write_text("title: FORMs\ndescription: six FORMs\n"
+                                           "command: sphrun sweep decks/taylor_bar.yaml --vary CONTROL_SPH.FORM=0,1\n"
+                                           "discussion: FORM 1 is closest\n")
+    (tmp_path / "b_forms.md").write_text("# sphrun sweep\n")
+    (tmp_path / "a_kernels.yaml").write_text("title: kernels\ncommand: sphrun sweep x.k --vary SECTION_SPH.SPHKERN=0,1\n")
+    text = "\n".join(V.studies_section(tmp_path))
+    assert text.index("### kernels") < text.index("### FORMs")
+    assert "```bash\nsphrun sweep decks/taylor_bar.yaml --vary CONTROL_SPH.FORM=0,1\n```" in text
+    assert "Table: [studies/b_forms.md](studies/b_forms.md)\n" in text
+    assert "Table: [studies/a_kernels.md](studies/a_kernels.md) (not run yet)" in text
+    assert "six FORMs" in text and "FORM 1 is closest" in text
+    assert V.studies_section(tmp_path / "none") == []
+
+
+def test_committed_studies_have_a_sweep_command():
+    for p in sorted(V.STUDIES.glob("*.yaml")):
+        import yaml
+
+        spec = yaml.safe_load(p.read_text())
+        assert spec["command"].strip().startswith("sphrun sweep ") and spec["title"]
+        assert p.with_suffix(".md").exists(), p
