@@ -60,6 +60,8 @@ class _Progress:
             if info.get("status") != "finished":
                 self.failed += 1
                 self.err.print(f"  {info['name']}: {info.get('stop_reason')}: {info.get('message', '')}", highlight=False)
+        elif kind == "more" and not self.quiet and info["to_run"]:  # calibrate: the next round's tasks
+            self._start(info["to_run"])
         elif kind == "tick":
             self.running = info["running"]
         elif kind == "round":

@@ -114,6 +114,7 @@ class Rounds:
                                         **folder_record(job["outdir"])}
             else:
                 jobs[v.name] = job
+        self.emit("more", {"to_run": len(jobs)})
         self.records.update(gather(self.client, list(jobs.values()), self.emit))
         scored = [(v, *s.score(self.records[v.name])) for v in members]
         best = min([j for _, j, _ in scored] + [h["best"] for h in self.history[-1:]])

@@ -63,6 +63,9 @@ def connect(workers: int | None = None, scheduler: str | None = None, threads_pe
     if threads_per_worker < 1:
         raise DeckError(f"--threads-per-worker {threads_per_worker}", Where("--threads-per-worker"),
                         expected="a positive number of Numba threads")
+    if scheduler and workers is not None:
+        raise DeckError("--workers and --scheduler exclude each other", Where("--workers"),
+                        expected="--workers N (a local cluster) or --scheduler ADDRESS (a running one)")
     if scheduler:
         try:
             client = Client(scheduler, timeout="20s")

@@ -83,7 +83,7 @@ def folder_record(outdir: str | Path) -> dict:
            "threads": meta.get("threads")}
     try:
         rec["metrics"] = run_metrics(outdir)
-    except (OSError, ValueError, KeyError, IndexError) as exc:  # a run that stopped before writing its files
+    except Exception as exc:  # a run that stopped before writing its files: the row says so, the study goes on
         rec["metrics"] = {}
         rec["message"] += f" (metrics unavailable: {type(exc).__name__}: {exc})"
     return rec

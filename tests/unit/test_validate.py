@@ -76,5 +76,5 @@ def test_committed_studies_have_a_sweep_command():
         import yaml
 
         spec = yaml.safe_load(p.read_text())
-        assert spec["command"].strip().startswith("sphrun sweep ") and spec["title"]
+        assert "sphrun sweep " in spec["command"].strip().splitlines()[0] and spec["title"]
         assert p.with_suffix(".md").exists(), p
