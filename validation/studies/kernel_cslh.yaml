@@ -8,3 +8,17 @@ description: |
 command: |
   nice -n 10 sphrun sweep decks/taylor_bar.yaml --vary CONTROL_SPH.FORM=0,1 --vary SECTION_SPH.SPHKERN=0,1,2,3,12 --vary SECTION_SPH.CSLH=1.1,1.2,1.3,1.5 --endtim 1e-4 --ref decks/taylor_bar_fem.yaml -o validation/runs/kernel_cslh --workers 2 --dashboard-address 127.0.0.1:0
   cp validation/runs/kernel_cslh/sweep.md validation/studies/kernel_cslh.md
+discussion: |
+  Wall time 1157.7 s for the 41 runs (40 variants and the FEM reference) against 2258.5 s for the sum
+  of their own wall times: 1.95x from two worker processes on two cores (the machine was shared:
+  the Table-2 sweep ran beside it for its first 17 minutes). Every variant finished. At 100 us
+  the renormalised FORM 1 is much closer to the FEM than FORM 0 for every kernel: median over the 20
+  variants of the summed |errors| of the four quantities 12.3 % for FORM 1 against 45.8 % for FORM 0;
+  FORM 0 has head UX_max 15.0 to 22.8 % below the FEM and tail UX_max 9.5 to 24.3 % above it, where
+  FORM 1 stays within +0.3 to +5.2 % (head) and -2.9 to -2.7 % (tail) for every kernel and CSLH. The
+  best rows are FORM 1 with the quadratic (SPHKERN 2) or quartic (3) kernel at CSLH 1.3 (summed
+  |errors| 4.8 and 5.1 %; FORM 1 with the deck's cubic spline and CSLH 1.2: 11.7 %). head_vx_max is the largest x-velocity of one
+  particle (the head history point) and is noisy: a single rebounding particle gives +50 to +190 %
+  in a few rows (FORM 0 at CSLH 1.1, FORM 1 with SPHKERN 1-3 at CSLH 1.5), which the other three
+  quantities do not show; read those rows with that in mind. The sweep varies CSLH at a fixed 1 mm
+  pitch only; the ranking is of this 100 us window, not of the 3 ms paper case.
