@@ -27,7 +27,7 @@ _COMMON = [
                  help="Numba threads of each run."),
     click.option("--dashboard-address", default="127.0.0.1:8787", show_default=True,
                  help="Where a local cluster's dashboard listens."),
-    click.option("--no-fields", is_flag=True, help="Do not write field states (the final state is still written)."),
+    click.option("--no-fields", is_flag=True, help="Do not write field states (none at all: no final_length / face_diameter metrics)."),
     click.option("--lenient", is_flag=True, help="Warn instead of failing on physics sphrun does not implement."),
     click.option("--quiet", is_flag=True, help="No progress view."),
 ]
