@@ -36,6 +36,7 @@ RUNS = ROOT / "validation" / "runs"
 REFS = ROOT / "validation" / "references"
 FIGS = ROOT / "validation" / "figures"
 REPORT = ROOT / "validation" / "report.md"
+STUDIES = ROOT / "validation" / "studies"
 
 
 def load_case(name_or_path: str) -> dict:
@@ -144,8 +145,7 @@ def table(case: dict, run_dirs: dict[str, Path]) -> dict:
                          "error_pct": {k: None for k in q}, "stopped": stopped[name]})
             continue
         vals = metrics.run_metrics(d)
-        err = {k: (100.0 * (vals[k] - ref_vals[k]) / ref_vals[k]
-                   if vals.get(k) is not None and ref_vals.get(k) else None) for k in q}
+        err = C.errors(vals, ref_vals, q)
         rows.append({"run": C._label(d), "path": str(d), "values": {k: vals.get(k) for k in q},
                      "error_pct": err})
     return C.with_units({"quantities": q, "ref": {"label": ref_label, "values": {k: ref_vals.get(k) for k in q}},
@@ -282,6 +282,7 @@ def report(cases: list[dict], tables: list[dict], run_dirs: list[dict[str, Path]
             lines += new[case["name"]]
         elif case.get("title", case["name"]) in old:
             lines += [old[case.get("title", case["name"])]]
+    lines += studies_section(Path(path).parent / "studies")
     text = "\n".join(lines)
     path.write_text(text)
     return text
@@ -314,6 +315,29 @@ def _case_section(case: dict, tab: dict, dirs: dict[str, Path], path: Path) -> l
 
 class StoppedEarly(SolverError):
     """Some validation run stopped early (exit code 3); the report was written and says which."""
+
+
+def studies_section(studies: Path = STUDIES) -> list[str]:
+    """The report's section on the sweep studies: per ``validation/studies/NAME.yaml`` (title,
+    description, command, discussion) a link to ``NAME.md``, the sweep.md that command wrote (the
+    run folders stay in validation/runs/, not committed)."""
+    specs = sorted(Path(studies).glob("*.yaml"))
+    if not specs:
+        return []
+    lines = ["## Studies (`sphrun sweep`)", "",
+             "Each study is one `sphrun sweep` command on a local Dask cluster (docs/studies.md); its table is the "
+             "`sweep.md` the command wrote, copied next to the study's description.", ""]
+    for p in specs:
+        spec = yaml.safe_load(p.read_text())
+        table = p.with_suffix(".md")
+        lines += [f"### {spec['title']}", ""]
+        if spec.get("description"):
+            lines += [spec["description"].strip(), ""]
+        lines += ["```bash", spec["command"].strip(), "```", "",
+                  f"Table: [studies/{table.name}](studies/{table.name})" + ("" if table.exists() else " (not run yet)"), ""]
+        if spec.get("discussion"):
+            lines += [spec["discussion"].strip(), ""]
+    return lines
 
 
 def validate(names: list[str] | None = None, reuse: bool = False, store_refs: bool = False, log=print) -> str:
