@@ -270,14 +270,21 @@ def mesh_clumping(mesh, margin=0.0) -> dict:
     return clumping(x, sp[sph], interior(x0, sp[sph], margin))
 
 
+LEGACY_PVD = "d3plot.pvd"  # the VTU series' name before fields.pvd
+
+
 def field_states(run: str | Path) -> list[tuple[float, Path]]:
-    """(time, file) of every field state of a run, from ``fields.pvd``, in time order."""
+    """(time, file) of every field state of a run, from ``fields.pvd``, in time order. A run folder written
+    before the VTU series was renamed (sphrun 0.1 of 2026-12-16 and earlier: ``d3plot.pvd`` and
+    ``d3plot/state_NNNN.vtu``) is read from its own .pvd, so older runs stay comparable."""
     import re
 
     from ..output.fields import PVD_NAME
 
     run = Path(run)
     pvd = run / PVD_NAME
+    if not pvd.exists():
+        pvd = run / LEGACY_PVD
     if not pvd.exists():
         return []
     states = re.findall(r'timestep="([^"]+)"[^>]*file="([^"]+)"', pvd.read_text())

@@ -112,3 +112,16 @@ def test_mesh_clumping_reads_the_field_state(short_run):
     # the initial Taylor-bar lattice (1 mm, cell-centred): every nearest neighbour at one pitch
     assert c["count"] == 4000 and c["nn_min"] == pytest.approx(1.0) and c["nn_cov"] == pytest.approx(0.0, abs=1e-9)
     assert metrics.run_metrics(short_run)["clumped_fraction"] == 0.0
+
+
+def test_field_states_of_a_run_folder_written_before_the_fields_rename(tmp_path):
+    """Older run folders (d3plot.pvd + d3plot/state_NNNN.vtu) are still read, from their own .pvd."""
+    (tmp_path / "d3plot").mkdir()
+    (tmp_path / "d3plot.pvd").write_text(
+        '<?xml version="1.0"?>\n<VTKFile type="Collection"><Collection>\n'
+        '<DataSet timestep="2e-06" part="0" file="d3plot/state_0001.vtu"/>\n'
+        '<DataSet timestep="0" part="0" file="d3plot/state_0000.vtu"/>\n</Collection></VTKFile>\n')
+    from sphrun.post import metrics as M
+
+    assert M.field_states(tmp_path) == [(0.0, tmp_path / "d3plot/state_0000.vtu"),
+                                        (2e-06, tmp_path / "d3plot/state_0001.vtu")]
