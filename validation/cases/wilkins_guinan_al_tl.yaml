@@ -16,3 +16,16 @@ reference_label: experiment (Wilkins & Guinan 1973)
 reference_values: {final_length: 16.50, face_diameter: 16.60}
 quantities: [final_length, face_diameter, energy_ratio]
 tolerances: {final_length: 3, face_diameter: 5}
+discussion: |
+  Reading (this sphrun version, HGTL 1). FORM 8 runs to 80 us and gives a final length of 15.05 mm
+  (-8.8 % against the measured 16.50 mm; FORM 0: 13.48 mm, -18 %) and a face diameter of 16.38 mm
+  (-1.3 % against 16.60 mm, inside the 5 % tolerance; FORM 0: 21.96 mm, +32 %): the total-Lagrangian
+  neighbourhoods keep the face particles from being squeezed out along the wall, which was FORM 0's
+  failure here. The length stays short of the experiment, and the hourglass energy reaches 7.7 % of the
+  initial energy (the energy ratio stays within 0.987-1.0): at plastic strains above 2 at the face
+  the penalty of the default HGTL works against the plastic flow, so the bar is not yet right. FORM 7
+  (no correction) breaks down at 6.2 us: its face particles, with the uncorrected gradient's
+  one-sided deficit, lose their spacing and the step falls below DTMIN. The reference update
+  (TLSTRN 0.3) does not help in this version: the run stops at 14.2 us (step below DTMIN after 13
+  updates); rebuilding the neighbourhoods from the distorted face and the reset of the hourglass
+  error is not yet a working large-strain remedy.
