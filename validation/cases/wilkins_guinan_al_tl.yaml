@@ -23,9 +23,8 @@ discussion: |
   neighbourhoods keep the face particles from being squeezed out along the wall, which was FORM 0's
   failure here. The length stays short of the experiment, and the hourglass energy reaches 7.7 % of the
   initial energy (the energy ratio stays within 0.987-1.0): at plastic strains above 2 at the face
-  the penalty of the default HGTL works against the plastic flow, so the bar is not yet right. FORM 7
-  (no correction) breaks down at 6.2 us: its face particles, with the uncorrected gradient's
-  one-sided deficit, lose their spacing and the step falls below DTMIN. The reference update
-  (TLSTRN 0.3) does not help in this version: the run stops at 14.2 us (step below DTMIN after 13
-  updates); rebuilding the neighbourhoods from the distorted face and the reset of the hourglass
-  error is not yet a working large-strain remedy.
+  the hourglass penalty at the default HGTL is large, and a penalty on E resists plastic flow (that it
+  is the cause of the short bar is not established). FORM 7 (no correction) breaks down at 6.2 us:
+  the spacing of a face pair collapses and the step falls below DTMIN. The reference update
+  (TLSTRN 0.3) does not help in this version: the run stops at 14.2 us (step below DTMIN, after 13
+  updates); why is not yet known, so the large-strain remedy the issue asks for is not working.
