@@ -142,7 +142,7 @@ def _print_check(rep: dict) -> None:
 @click.option("--param", "params", multiple=True, metavar="NAME=V", help="Set a *PARAMETER.")
 @click.option("--endtim", type=float, default=None, help="Same as --set CONTROL_TERMINATION.ENDTIM=T.")
 @click.option("--threads", type=int, default=None, help="Numba threads (default: all cores).")
-@click.option("--no-fields", is_flag=True, help="Do not write field states (fields/ VTU and the d3plot family; the final VTU state is still written).")
+@click.option("--no-fields", is_flag=True, help="Write no field state at all (neither fields/ VTU nor the d3plot family; shape metrics then need a run with fields).")
 @click.option("--overwrite", is_flag=True,
               help="Replace a previous run's files in OUTDIR (only those its run.json lists; anything else "
                    "there makes the run refuse to start, deleting nothing).")

@@ -52,7 +52,7 @@ def listening(pids: list[int]) -> list[str]:
             continue
         for p in procs:
             try:
-                out += [c.laddr.ip for c in p.net_connections(kind="inet") if c.status == psutil.CONN_LISTEN]
+                out += [c.laddr.ip for c in (getattr(p, "net_connections", None) or p.connections)(kind="inet") if c.status == psutil.CONN_LISTEN]
             except psutil.NoSuchProcess:
                 pass
     return out

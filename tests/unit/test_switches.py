@@ -67,9 +67,9 @@ def test_sw4_writes_a_field_state(tmp_path):
     out = tmp_path / "o"
     res = _run(out, "sw4")
     assert res.stop_reason == "endcyc"
-    n_plain = len(list((tmp_path / "plain" / "d3plot").glob("*.vtu")))
-    assert len(list((out / "d3plot").glob("*.vtu"))) == n_plain + 1
-    assert f'timestep="{plain.state.t!r}"' in (out / "d3plot.pvd").read_text()
+    n_plain = len(list((tmp_path / "plain" / "fields").glob("*.vtu")))
+    assert len(list((out / "fields").glob("*.vtu"))) == n_plain + 1
+    assert f'timestep="{plain.state.t!r}"' in (out / "fields.pvd").read_text()
 
 
 def test_swa_flushes_the_histories(tmp_path):
