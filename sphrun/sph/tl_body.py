@@ -115,7 +115,7 @@ class ReferencePairs:
             self.dt_scale = self.dt_scale * self.ratio
             self.h_ref = np.clip(self.h_ref * np.cbrt(J), b.hmin, b.hmax)  # within the section's bounds
         self.X = st.x.copy()
-        self.V0 = np.where(self.rho_ref > 0, b.mass / np.where(self.rho_ref > 0, self.rho_ref, 1.0), 0.0)
+        self.V0 = b.mass / np.where(self.rho_ref > 0, self.rho_ref, np.inf)  # 0 where no density
         reach = self.kappa * self.h_ref
         if self.ghost_source is not None:
             band = float(reach[inter].max() if inter.any() else 0.0)
@@ -138,8 +138,7 @@ class ReferencePairs:
         self.lists = RefLists(off, np.ascontiguousarray(nb[keep]), np.ascontiguousarray(w0[keep]),
                               np.ascontiguousarray(dwr[keep]))
         V0e = self.ext(self.V0)
-        B = np.zeros((n, 3, 3))
-        B[:] = np.eye(3)
+        B = np.tile(np.eye(3), (n, 1, 1))
         # L0^-1 for both forms: FORM 8 corrects its gradients with it, the hourglass error of FORM 7 uses it
         # to correct F (its uncorrected F misses neighbours at a free surface, which is no hourglass mode)
         M6 = np.zeros((n, 6))
@@ -152,13 +151,12 @@ class ReferencePairs:
         rs["passes"] += 1
         rs["fallbacks"] += nf
         rs["max_fallbacks"] = max(rs["max_fallbacks"], nf)
-        self.B = B if self.form.renormalise else np.broadcast_to(np.eye(3), (n, 3, 3)).copy()
+        self.B = B if self.form.renormalise else np.tile(np.eye(3), (n, 1, 1))
         self.Bc = B  # the correction of F in the hourglass error
         g = len(src)
         self._Xe, self._V0e, self._me = Xe, V0e, self.ext(b.mass)
         self._Ee, self._he = self.ext(self.E), self.ext(self.h_ref)
-        self.F = np.zeros((n + g, 3, 3))
-        self.F[:] = np.eye(3)
+        self.F = np.tile(np.eye(3), (n + g, 1, 1))
         self.Fd = np.zeros((n + g, 3, 3))
         self.Fc = self.F.copy()  # FORM 7: the corrected F of the hourglass error (FORM 8 uses F)
         self.Q = np.zeros((n + g, 3, 3))
@@ -342,10 +340,6 @@ class TLSPHBody(SPHBody):
     def sums(self):
         ke, ie, _hg, mom, mt = super().sums()
         return ke, ie, self.hourglass_energy, mom, mt
-
-    def count_neighbours(self) -> None:
-        st = self.state
-        self.passes.neighbour_counts(self.interacting(st.t), st.nneigh)
 
     def before_output(self) -> None:
         if self.passes.lists is not None:
