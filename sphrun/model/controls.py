@@ -43,6 +43,7 @@ def control(b: Builder, has_sph: bool) -> tuple[Control, forms.FormSpec | None]:
         formulation = _control_sph(b, sph, has_sph, kw)
     diss = _dissipation(b, has_sph, formulation, kw)
     _correction_bound(b, has_sph, formulation, kw)
+    _hourglass_type(b, formulation, kw)
     _viscosity(b, has_sph, kw, monaghan=diss == 0)
     hg = d.first("CONTROL_HOURGLASS")
     if hg is not None:
@@ -181,6 +182,17 @@ def _correction_bound(b: Builder, has_sph: bool, spec: forms.FormSpec | None, kw
     kw.update(b_max=float(bmax))
     b.note(f"SPHRUN_CONTROL_SPH BMAX = {bmax:g}: each particle's correction matrix B is blended towards I just enough "
            f"to keep its eigenvalues in [{1 / bmax:g}, {bmax:g}] (docs/formulations.md, bounded correction)")
+
+
+def _hourglass_type(b: Builder, spec: forms.FormSpec | None, kw: dict) -> None:
+    """SPHRUN_CONTROL_SPH HGTYP: the FORM 7/8 hourglass force of yielded pairs (stiffness or viscous)."""
+    ext = b.deck.first("SPHRUN_CONTROL_SPH")
+    typ = ext["HGTYP"] if ext is not None and ext["HGTYP"] is not None else 0
+    if spec is None or not spec.total_lagrangian:
+        if typ:
+            b.note(f"SPHRUN_CONTROL_SPH HGTYP = {typ}: no effect, the hourglass control is FORM 7/8's")
+        return
+    kw.update(tl_hg_type=typ or forms.HG_TYPE_DEFAULT[spec.form])  # the run log says which (TLSPHBody)
 
 
 def _viscosity(b: Builder, has_sph: bool, kw: dict, monaghan: bool = True) -> None:

@@ -67,6 +67,7 @@ class Control:
     as_n: float = 4.0
     xsph: float = 0.0
     tl_hg: float = 0.0  # FORM 7/8 hourglass-control coefficient (SPHRUN_CONTROL_SPH HGTL)
+    tl_hg_type: int = 1  # FORM 7/8 hourglass force of yielded pairs: 1 stiffness, 2 viscous, 3 yielding (HGTYP)
     tl_update: int = 0  # FORM 7/8 reference update every N cycles (TLUPD; 0 off)
     tl_strain: float = 0.0  # FORM 7/8 reference update when |F - I| exceeds it (TLSTRN; 0 off)
     diss: int = 0  # SPH pair dissipation (DISS): 0 Monaghan viscosity, 1 Riemann limited, 2 Riemann unlimited

@@ -53,6 +53,9 @@ MIN_NEIGHBOURS = 4
 
 # Default hourglass-control coefficient of FORM 7/8 (SPHRUN_CONTROL_SPH HGTL; docs/formulations.md).
 HG_DEFAULT = 1.0
+# The hourglass force of yielded pairs per form (SPHRUN_CONTROL_SPH HGTYP 0): 1 stiffness, 2 viscous,
+# 3 stiffness yielding at the yield strain (docs/formulations.md, the measurements behind the choice)
+HG_TYPE_DEFAULT = {7: 1, 8: 1}
 
 
 @dataclass(frozen=True)

@@ -11,8 +11,8 @@ instead of the updated-Lagrangian traversals. The cycle is the same leapfrog; wh
   the hourglass work is booked as hourglass energy (glstat), by the trapezoid rule of the
   mid-step velocity, the same rule as the internal energy;
 * ``stable_dt``: h0 · s · (min_j |x_ij| / |X_ij|) / (c + |v|) — a compressed face shortens the step; s is
-  the product of those spacing ratios at the reference updates (1 without updates), so a face that was
-  compressed when it became the reference keeps its short step.
+  the nearest reference spacing over the initial spacing at the last reference update (at most 1; 1
+  without updates), so a face that was compressed when it became the reference keeps its short step.
 
 Reference update (``*SPHRUN_CONTROL_SPH`` TLUPD cycles, or TLSTRN: when some particle's
 ‖F − I‖ (Frobenius) exceeds it; both off by default): the current state becomes the reference —
@@ -37,16 +37,21 @@ from .body import SPHBody
 from .neighbours import _compress, search
 
 _NOTES = ("FORM {form}: total Lagrangian, neighbours and kernel gradients fixed in the reference configuration; "
-          "hourglass control (Ganzenmueller 2015) coefficient HGTL = {hg:g}; reference update {upd}")
+          "hourglass control (Ganzenmueller 2015) coefficient HGTL = {hg:g}, {hgt}; reference update {upd}")
 
+
+_HG_TYPES = {1: "stiffness in every pair (HGTYP 1)", 2: "viscous in yielded pairs (HGTYP 2)",
+             3: "stiffness yielding at the yield strain in yielded pairs (HGTYP 3)"}
 
 
 class RefLists:
     """The reference pairs: ``nb[off[i]:off[i + 1]]`` the neighbours of real particle i (ghosts as
-    indices ≥ n), with W0 and W0'(r0)/r0 per entry (full lists: each pair once from each side)."""
+    indices ≥ n), with W0 and W0'(r0)/r0 per entry (full lists: each pair once from each side) and
+    ``dp``, the hourglass spring's offset of HGTYP 3 (0 in a new reference)."""
 
     def __init__(self, off, nb, w0, dwr):
         self.off, self.nb, self.w0, self.dwr = off, nb, w0, dwr
+        self.dp = np.zeros(len(nb))
 
     @property
     def pairs(self) -> int:
@@ -67,6 +72,7 @@ class ReferencePairs:
         self.av = (c.av_alpha, c.av_beta)
         self.diss, self.rs_eta = int(c.diss), float(c.rs_eta)  # DISS 1/2: the Riemann dissipation
         self.hg = c.tl_hg
+        self.hg_type = int(c.tl_hg_type)  # the hourglass force of yielded pairs (HGTYP 1, 2, 3)
         self.update_every = int(c.tl_update)
         self.update_strain = float(c.tl_strain)
         self.width = max(int(c.nmneigh), 8)
@@ -88,8 +94,8 @@ class ReferencePairs:
         self.Q = np.zeros((n, 3, 3))
         self.J = np.ones(n)
         self.ratio = np.ones(n)
-        # the spacing of the time step across reference updates: h0 * dt_scale * ratio, dt_scale the product of
-        # the spacing ratios at the updates (a compressed face stays compressed when it becomes the reference)
+        # the spacing of the time step across reference updates: h0 * dt_scale * ratio, dt_scale the nearest
+        # reference spacing over the initial spacing at the last update (nearest_spacing; 1 before any)
         self.dt_scale = np.ones(n)
         self.fhg = np.zeros((n, 3))
         self.fhg_old = np.zeros((n, 3))
@@ -113,7 +119,6 @@ class ReferencePairs:
             J = np.linalg.det(self.F[:n])
             J = np.where(J > 0, J, 1.0)
             self.rho_ref = self.rho_ref / J
-            self.dt_scale = self.dt_scale * self.ratio
             self.h_ref = np.clip(self.h_ref * np.cbrt(J), b.hmin, b.hmax)  # within the section's bounds
         self.X = st.x.copy()
         self.V0 = b.mass / np.where(self.rho_ref > 0, self.rho_ref, np.inf)  # 0 where no density
@@ -138,6 +143,8 @@ class ReferencePairs:
         np.cumsum(np.bincount(row[keep], minlength=n), out=off[1:])
         self.lists = RefLists(off, np.ascontiguousarray(nb[keep]), np.ascontiguousarray(w0[keep]),
                               np.ascontiguousarray(dwr[keep]))
+        if self.builds:  # an update: the step's length scale restarts from the new reference's spacing
+            self.dt_scale = self.nearest_spacing(Xe, inter)
         V0e = self.ext(self.V0)
         B = np.tile(np.eye(3), (n, 1, 1))
         # L0^-1 for both forms: FORM 8 corrects its gradients with it, the hourglass error of FORM 7 uses it
@@ -166,6 +173,22 @@ class ReferencePairs:
         self._v = np.zeros((n + g, 3))
         self.builds += 1
         self.since_update = 0
+
+    def nearest_spacing(self, Xe: np.ndarray, inter: np.ndarray) -> np.ndarray:
+        """min_j |X_j − X_i| over each particle's reference neighbours, over its initial spacing, at most 1
+        (1 without interacting neighbours): the time step's length scale of a new reference. It is the
+        spacing the particles have now, where the product of the spacing ratios at the updates (the rule
+        before) only bounds it from below and fell with every update of a flowing face (Wilkins-Guinan,
+        FORM 8, TLSTRN 0.3: below DTMIN after 13 updates)."""
+        n = self.body.n
+        lst = self.lists
+        ie = self.ext(inter)
+        row = np.repeat(np.arange(n), np.diff(lst.off))
+        ok = ie[lst.nb] & inter[row]
+        d = np.full(n, np.inf)
+        np.minimum.at(d, row[ok], np.linalg.norm(Xe[lst.nb[ok]] - Xe[row[ok]], axis=1))
+        sp = self.body.spacing
+        return np.where(np.isfinite(d) & (sp > 0), np.minimum(d / np.where(sp > 0, sp, 1.0), 1.0), 1.0)
 
     def ext(self, a: np.ndarray, ghost_rows: np.ndarray | None = None) -> np.ndarray:
         """``a`` over real + ghost rows (the ghosts' values of their sources unless given)."""
@@ -225,7 +248,7 @@ class ReferencePairs:
         a_alpha, a_beta = self.av
         tl.forces(n, lst.off, lst.nb, self._Xe, x, v, self._V0e, self._me, lst.dwr, lst.w0, self.Q, Fc, self._Ee,
                   self.ext(st.rho), self.ext(b.c), self._he, self.ext(inter), a_alpha, a_beta, self.hg, acc, heat,
-                  self.fhg, self.diss, self.rs_eta)
+                  self.fhg, self.ext(st.epsp), self.hg_type, self.ext(st.yield_stress), lst.dp, self.diss, self.rs_eta)
 
     def neighbour_counts(self, inter: np.ndarray, out: np.ndarray) -> None:
         """Interacting reference neighbours of each real particle."""
@@ -271,7 +294,8 @@ class TLSPHBody(SPHBody):
             upd.append(f"every {int(c.tl_update)} cycles")
         if c.tl_strain > 0:
             upd.append(f"when |F - I| > {c.tl_strain:g}")
-        self.notes.append(_NOTES.format(form=form.form, hg=c.tl_hg, upd=" or ".join(upd) if upd else "off"))
+        hgt = _HG_TYPES[int(c.tl_hg_type)]
+        self.notes.append(_NOTES.format(form=form.form, hg=c.tl_hg, hgt=hgt, upd=" or ".join(upd) if upd else "off"))
         if c.as_eps > 0:
             self.notes.append("SPHRUN_CONTROL_SPH ASEPS: no effect with FORM 7/8 (no tensile instability in the "
                               "total-Lagrangian form; artificial stress is not applied)")

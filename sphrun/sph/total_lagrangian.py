@@ -23,7 +23,10 @@ No neighbour search and no kernel evaluation happen per cycle. With g_ij = ∇_{
   hourglass mode) the pair's error vector γ_ij = ½(F_i + F_j) X_ij − x_ij (X_ij = X_j − X_i, x_ij = x_j − x_i) projected on the current pair
   direction, δ_ij = γ_ij · x_ij / |x_ij|, gives the penalty force on i
   f_i = −C_HG Ē_ij V0_i V0_j W0_ij δ_ij / r0² · x_ij / |x_ij| (and −f_i on j), Ē the pair's mean
-  Young's modulus; C_HG on ``*SPHRUN_CONTROL_SPH`` HGTL (docs/formulations.md).
+  Young's modulus; C_HG on ``*SPHRUN_CONTROL_SPH`` HGTL (docs/formulations.md). A pair in which
+  either particle has yielded (effective plastic strain > :data:`HG_PLASTIC`) gets the viscous form
+  instead (:func:`hourglass_viscous`), which only dissipates, with SPHRUN_CONTROL_SPH HGTYP 2, and a
+  spring that yields at the pair's yield strain with HGTYP 3 (:func:`hourglass_yield`);
 * the stable step uses the current spacing: h_ref,i · min_j |x_ij| / |X_ij|.
 
 Ghost rows (symmetry planes) are reflections of real particles made once in the reference
@@ -217,12 +220,61 @@ def piola_b(n_real, inter, F, s, p, B, Q):
                 Q[i, a, b] = acc
 
 
+#: effective plastic strain above which a pair's hourglass force is the viscous one (LAMMPS SMD's switch)
+HG_PLASTIC = 1.0e-3
+#: the floor of the relative hourglass error |γ|/r0 in the viscous form
+HG_ERR_MIN = 0.05
+
+
+@njit(cache=True, inline="always")
+def hourglass_viscous(hg, e0, e1, e2, delta, d0, d1, d2, r, r02, w0_, w1, w2, hi, hj, ci, cj, rhoi, rhoj, mm, dwr):
+    """The hourglass force factor of a plastic pair (f_i = factor · x_ij, x_ij = x_j − x_i): a viscosity
+    on the relative motion that grows the pair's hourglass error γ (error vector e, δ its projection
+    on x_ij, relative velocity w = v_j − v_i), none on the motion that shrinks it:
+    Π = −C_HG ε c̄ μ / ρ̄ with ε = max(|γ|/r0, HG_ERR_MIN), μ = h̄ (w · x_ij) / (r² + 0.01 h̄²), and
+    f_i = m_i m_j Π dwr x_ij (dwr = W0′(r0)/r0: Monaghan's −m_i m_j Π ∇_i W with the stored factor, as
+    the artificial viscosity here), only while δ (w · x_ij) < 0. Its power on the pair is
+    −m_i m_j Π dwr (w · x_ij) ≤ 0: it only dissipates, and stores no energy in the flowing zone."""
+    wx = w0_ * d0 + w1 * d1 + w2 * d2
+    if delta * wx >= 0.0:
+        return 0.0
+    hb = 0.5 * (hi + hj)
+    eps = np.sqrt((e0 * e0 + e1 * e1 + e2 * e2) / r02)
+    if eps < HG_ERR_MIN:
+        eps = HG_ERR_MIN
+    mu = hb * wx / (r * r + 0.01 * hb * hb)
+    pi = -hg * eps * 0.5 * (ci + cj) * mu / (0.5 * (rhoi + rhoj))
+    return mm * pi * dwr
+
+
+@njit(cache=True, inline="always")
+def hourglass_yield(delta, dp, k, ys2, E2, r02):
+    """The elastic part of the error δ of list entry k (HGTYP 3): δ − dp[k], kept within ± ε_y r0
+    (ε_y = σ̄_y / Ē, the pair's yield strain); dp[k] takes up the rest. Both entries of a pair (full lists)
+    see the same δ and so keep the same offset."""
+    lim = ys2 / E2 * np.sqrt(r02) if E2 > 0.0 else 0.0
+    de = delta - dp[k]
+    if de > lim:
+        dp[k] = delta - lim
+        return lim
+    if de < -lim:
+        dp[k] = delta + lim
+        return -lim
+    return de
+
+
 @njit(cache=True, parallel=True)
 def forces(n_real, off, nb, X, x, v, V0, m, dwr, w0, Q, F, E, rho, c, h, inter, av_alpha, av_beta, hg, acc,
-           heat, fhg, diss=0, rs_eta=0.0):
+           heat, fhg, epsp, hg_type, ys, dp, diss=0, rs_eta=0.0):
     """Accelerations, viscous heating per unit mass and the hourglass force of the real particles.
     ``diss`` 0: the Monaghan viscosity (av_alpha, av_beta); 1/2: the Riemann dissipation instead
-    (:func:`sphrun.sph.terms.riemann_dissipation`, limiter slope ``rs_eta``, 0 = none)."""
+    (:func:`sphrun.sph.terms.riemann_dissipation`, limiter slope ``rs_eta``, 0 = none). The hourglass
+    force is the elastic penalty on the pair's error δ, except in a pair that has yielded (either
+    particle's effective plastic strain ``epsp`` above :data:`HG_PLASTIC`) with ``hg_type`` (HGTYP) 2:
+    the viscous form (:func:`hourglass_viscous`), or 3: the penalty on δ − dp[k], the error beyond the
+    entry's offset ``dp``, which takes up whatever exceeds the pair's yield strain (``ys``, the current
+    yield stresses, over E) times r0, so that the spring carries at most the material's own yield
+    stress (the offset is written here, so the pass runs once a cycle)."""
     for i in prange(n_real):
         a0 = a1 = a2 = 0.0
         f0 = f1 = f2 = 0.0
@@ -277,7 +329,15 @@ def forces(n_real, off, nb, X, x, v, V0, m, dwr, w0, Q, F, E, rho, c, h, inter, 
                                 + (F[i, 2, 2] + F[j, 2, 2]) * X2) - d2
                     delta = (e0 * d0 + e1 * d1 + e2 * d2) / r
                     r02 = X0 * X0 + X1 * X1 + X2 * X2
-                    fm = -hg * 0.5 * (E[i] + E[j]) * vv * w0[k] * delta / (r02 * r)
+                    plastic = hg_type != 1 and (epsp[i] > HG_PLASTIC or epsp[j] > HG_PLASTIC)
+                    if plastic and hg_type == 2:
+                        fm = hourglass_viscous(hg, e0, e1, e2, delta, d0, d1, d2, r, r02, v[j, 0] - v[i, 0],
+                                               v[j, 1] - v[i, 1], v[j, 2] - v[i, 2], h[i], h[j], c[i], c[j],
+                                               rho[i], rho[j], mm, dwr[k])
+                    else:
+                        if plastic:  # HGTYP 3: the spring yields at the pair's yield strain
+                            delta = hourglass_yield(delta, dp, k, ys[i] + ys[j], E[i] + E[j], r02)
+                        fm = -hg * 0.5 * (E[i] + E[j]) * vv * w0[k] * delta / (r02 * r)
                     f0 += fm * d0
                     f1 += fm * d1
                     f2 += fm * d2

@@ -15,9 +15,11 @@ import numpy as np
 import pytest
 
 from sphrun import api
+from sphrun.errors import DeckError
 from sphrun.post import metrics
 from sphrun.solver.integrator import Integrator
 from sphrun.sph import forms
+from sphrun.sph import total_lagrangian as tl
 from sphrun.sph.tl_body import TLSPHBody
 
 DECKS = Path(__file__).resolve().parents[2] / "decks"
@@ -212,6 +214,30 @@ def test_reference_update_composes_the_deformation(tmp_path):
     assert np.allclose(b.passes.V0, b.mass / (b.rho0 / J12), rtol=1e-12)
 
 
+def test_reference_updates_keep_the_step_on_the_spacing_the_particles_have(tmp_path):
+    """After a reference update the step's length scale is the new reference's nearest spacing over the
+    initial one (brute force over all pairs here). The rule before, the product of the spacing ratios at
+    the updates, only bounds that from below and falls with every update of a shear flow: here far
+    below the spacing the particles still have."""
+    run, b = _body(tmp_path, 8, n=7)
+    rp = b.passes
+    inter = b.interacting(0.0)
+    X0 = rp.X.copy()
+    product = np.ones(b.n)
+    for k in range(1, 9):  # simple shear in steps of 0.06, an update after each
+        b.state.x[:] = X0 + 0.06 * k * X0[:, 1:2] * np.array([1.0, 0.0, 0.0])
+        rp.deformation(inter)
+        product *= rp.ratio
+        rp.build(inter)
+        rp.deformation(inter)
+        assert np.all(rp.ratio == 1.0)  # the current positions are the reference
+    d = np.linalg.norm(b.state.x[:, None] - b.state.x[None], axis=2)
+    np.fill_diagonal(d, np.inf)
+    nearest = np.minimum(d.min(axis=1) / b.spacing, 1.0)
+    assert np.allclose(rp.dt_scale, nearest, rtol=1e-12)
+    assert nearest.min() > 0.95 and product.min() < 0.85  # 1.0 against 0.80
+
+
 @pytest.mark.parametrize("form", [7, 8])
 def test_affine_motion_has_no_hourglass_force(tmp_path, form):
     """The hourglass error uses the corrected F (FORM 7: I + (F - I) L0^-1), so an affine motion, which F
@@ -228,6 +254,111 @@ def test_affine_motion_has_no_hourglass_force(tmp_path, form):
     b.passes.deformation(inter)
     b.force_pass(0.0, 0.0)
     assert np.abs(b.passes.fhg).max() > 1e-6 * scale
+
+
+@pytest.mark.parametrize("form, hgtyp", [(7, 2), (8, 2)])
+def test_plastic_pairs_hourglass_force_only_dissipates(tmp_path, form, hgtyp):
+    """With HGTYP 2, where a pair has yielded (effective plastic strain > HG_PLASTIC) the
+    hourglass force is the viscous form: no force without relative motion however large the error (it
+    stores no energy in the flowing zone, which an elastic penalty would give back at rebound), a
+    non-positive power for any velocities, and momentum conserved. The elastic pairs keep the penalty,
+    which acts on the error alone."""
+    run, b = _body(tmp_path, form, extra=f"SPHRUN_CONTROL_SPH: {{HGTYP: {hgtyp}}}\n")
+    rng = np.random.default_rng(11)
+    st = b.state
+    X = b.passes.X
+    st.x[:] = X + rng.uniform(-0.05, 0.05, X.shape)
+    inter = b.interacting(0.0)
+    b.passes.deformation(inter)
+    b.vh[:] = 0.0
+    b.force_pass(0.0, 0.0)
+    elastic = np.abs(b.passes.fhg).max()
+    assert elastic > 0  # the penalty: a force from the error alone
+    st.epsp[:] = 2.0 * tl.HG_PLASTIC
+    b.force_pass(0.0, 0.0)
+    assert np.abs(b.passes.fhg).max() == 0.0  # at rest: nothing held
+    for seed in range(5):
+        b.vh[:] = np.random.default_rng(seed).uniform(-1e4, 1e4, X.shape)
+        b.force_pass(0.0, 0.0)
+        f = b.passes.fhg
+        power = float((f * b.vh).sum())
+        assert np.abs(f).max() > 0
+        assert power < 0.0
+        assert np.abs(f.sum(axis=0)).max() < 1e-12 * np.abs(f).sum(axis=0).max()
+    st.epsp[::2] = 0.0  # a pair with one plastic particle is plastic: only elastic-elastic pairs hold a force
+    b.vh[:] = 0.0
+    b.force_pass(0.0, 0.0)
+    assert np.all(b.passes.fhg[1::2] == 0.0)  # every pair of a plastic particle
+    assert np.abs(b.passes.fhg[0::2]).max() > 0.0
+
+
+@pytest.mark.parametrize("form, hgtyp", [(7, 0), (7, 1), (8, 0), (8, 1)])
+def test_stiffness_hourglass_holds_yielded_pairs_too(tmp_path, form, hgtyp):
+    """HGTYP 1 (FORM 7's default): a yielded pair keeps the penalty, the same force as before it yielded."""
+    run, b = _body(tmp_path, form, extra=f"SPHRUN_CONTROL_SPH: {{HGTYP: {hgtyp}}}\n")
+    X = b.passes.X
+    b.state.x[:] = X + np.random.default_rng(5).uniform(-0.05, 0.05, X.shape)
+    b.passes.deformation(b.interacting(0.0))
+    b.vh[:] = 0.0
+    b.force_pass(0.0, 0.0)
+    elastic = b.passes.fhg.copy()
+    b.state.epsp[:] = 0.5
+    b.force_pass(0.0, 0.0)
+    assert np.abs(elastic).max() > 0 and np.array_equal(b.passes.fhg, elastic)
+    assert "stiffness in every pair (HGTYP 1)" in " ".join(b.notes)
+
+
+def test_hgtyp_is_noted_where_it_does_nothing_and_refused_out_of_range(tmp_path):
+    deck = tmp_path / "f0.yaml"
+    deck.write_text(BLOCK.format(form=0, L=4.0, n=4) + "SPHRUN_CONTROL_SPH: {HGTYP: 2}\n")
+    model = api.build(deck)[1]
+    assert any("HGTYP = 2: no effect" in t for t in model.interpretations)
+    assert model.control.tl_hg_type == 1
+    for form, typ in ((7, 0), (8, 0), (7, 3), (8, 2)):
+        deck.write_text(BLOCK.format(form=form, L=4.0, n=4) + f"SPHRUN_CONTROL_SPH: {{HGTYP: {typ}}}\n")
+        assert api.build(deck)[1].control.tl_hg_type == (typ or forms.HG_TYPE_DEFAULT[form])
+    deck.write_text(BLOCK.format(form=8, L=4.0, n=4) + "SPHRUN_CONTROL_SPH: {HGTYP: 4}\n")
+    with pytest.raises(DeckError) as e:  # file, line, keyword, field and what is allowed
+        api.build(deck)
+    assert str(e.value).endswith("*SPHRUN_CONTROL_SPH: field HGTYP: value 4 is not allowed (expected one of 0, 1, 2, 3)")
+
+
+def _loop_work(b, P, steps=40):
+    """Work done by the hourglass forces over the closed path x = X + s P, s: 0 → 1 → 0 (trapezoids)."""
+    X = b.passes.X.copy()
+    inter = b.interacting(0.0)
+    work, f_prev, x_prev, loading = 0.0, None, None, 0.0
+    for n, s_ in enumerate(np.concatenate([np.linspace(0, 1, steps + 1), np.linspace(1, 0, steps + 1)[1:]])):
+        b.state.x[:] = X + s_ * P
+        b.passes.deformation(inter)
+        b.force_pass(0.0, 0.0)
+        f = b.passes.fhg.copy()
+        if f_prev is not None:
+            work += 0.5 * float(((f_prev + f) * (b.state.x - x_prev)).sum())
+        if n == steps:
+            loading = work
+        f_prev, x_prev = f, b.state.x.copy()
+    return work, loading
+
+
+@pytest.mark.parametrize("form", [7, 8])
+def test_yielding_hourglass_spring_gives_back_no_more_than_its_yield(tmp_path, form):
+    """HGTYP 3: in yielded pairs the spring carries at most the pair's yield strain. Over a closed loop of
+    a non-affine motion the stiffness (HGTYP 1) gives back what it took (an elastic spring), the yielding
+    spring dissipates most of it; with a yield stress far above the errors it is the stiffness exactly."""
+    P = np.random.default_rng(8).uniform(-0.05, 0.05, (9 ** 3, 3))  # errors of about 5 % of the pitch
+    out = {}
+    for typ, ys in ((1, 0.0), (3, 1.0e3), (3, 1.0e12)):
+        run, b = _body(tmp_path, form, extra=f"SPHRUN_CONTROL_SPH: {{HGTYP: {typ}}}\n")
+        b.state.epsp[:] = 0.1
+        b.state.yield_stress[:] = ys  # E = 2e5: a yield strain of 0.5 %, then of 5e6
+        b.vh[:] = 0.0
+        out[typ, ys] = _loop_work(b, P)
+    (w1, load1), (w3, load3), (w_inf, load_inf) = out[1, 0.0], out[3, 1.0e3], out[3, 1.0e12]
+    assert load1 < 0 and abs(w1) < 1e-3 * abs(load1)  # loading costs work, all of it comes back
+    assert (w_inf, load_inf) == (w1, load1)
+    assert abs(load3) < 0.5 * abs(load1)  # the capped spring takes less work to load
+    assert w3 < 0 and abs(w3) > 0.5 * abs(load3)  # and keeps most of it: dissipated, not given back
 
 
 # -- the exact elastic bars (validation: about a minute each on 2 quiet cores) ------------------------------

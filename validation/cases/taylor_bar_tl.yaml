@@ -9,6 +9,10 @@ description: |
 runs:
   form7: {deck: decks/taylor_bar.yaml, set: ["CONTROL_SPH.FORM=7"]}
   form8: {deck: decks/taylor_bar.yaml, set: ["CONTROL_SPH.FORM=8"]}
+  form7_hg2: {deck: decks/taylor_bar.yaml, set: ["CONTROL_SPH.FORM=7", "SPHRUN_CONTROL_SPH.HGTYP=2"]}
+  form7_hg3: {deck: decks/taylor_bar.yaml, set: ["CONTROL_SPH.FORM=7", "SPHRUN_CONTROL_SPH.HGTYP=3"]}
+  form8_hg2: {deck: decks/taylor_bar.yaml, set: ["CONTROL_SPH.FORM=8", "SPHRUN_CONTROL_SPH.HGTYP=2"]}
+  form8_hg3: {deck: decks/taylor_bar.yaml, set: ["CONTROL_SPH.FORM=8", "SPHRUN_CONTROL_SPH.HGTYP=3"]}
 reference: taylor_bar_forms_fem
 quantities: [head_ux_max, head_vx_max, tail_ux_max, tail_vx_max, final_length, face_diameter]
 paper: true

@@ -13,6 +13,8 @@ runs:
   sph_form8: {deck: decks/taylor_bar_al_wilkins.yaml, set: ["CONTROL_SPH.FORM=8", "CONTROL_TERMINATION.DTMIN=0.1"]}
   sph_form8_update: {deck: decks/taylor_bar_al_wilkins.yaml, set: ["CONTROL_SPH.FORM=8", "SPHRUN_CONTROL_SPH.TLSTRN=0.3",
                                                                    "CONTROL_TERMINATION.DTMIN=0.1"]}
+  sph_form8_hg3: {deck: decks/taylor_bar_al_wilkins.yaml, set: ["CONTROL_SPH.FORM=8", "SPHRUN_CONTROL_SPH.HGTYP=3",
+                                                                "CONTROL_TERMINATION.DTMIN=0.1"]}
 reference_label: experiment (Wilkins & Guinan 1973)
 reference_values: {final_length: 16.50, face_diameter: 16.60, face_diameter_p99: 16.60}
 profile: al_wilkins_373

@@ -58,6 +58,10 @@ REGISTRY.add(Keyword("SPHRUN_CONTROL_SPH", (card(
          F("RSETA", 3.0, "DISS 1: slope eta of the Riemann dissipation limiter min(eta max(dU, 0)/c, 1)", gt=0.0),
          F("BMAX", 0.0, "FORM 1/3/6: keep the eigenvalues of each correction matrix B in [1/BMAX, BMAX] by blending "
            "B towards I (0 = unbounded; else > 1; docs/formulations.md, bounded correction)", ge=0.0),
+         I("HGTYP", 0, "FORM 7/8 hourglass force of a pair that has yielded (effective plastic strain > 1e-3): "
+           "1 the stiffness (penalty) of the elastic pairs; 2 viscous, dissipation only (LAMMPS SMD); 3 the "
+           "stiffness, yielding at the pair's yield strain; 0 = the form's default (docs/formulations.md)",
+           choices=(0, 1, 2, 3)),
          label="card 2", optional=True),
 ), "sphrun's SPH options beyond *CONTROL_SPH: artificial viscosity overrides, "
     "artificial stress, XSPH, the total-Lagrangian hourglass control and reference update, the pair "
