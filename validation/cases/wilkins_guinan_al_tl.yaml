@@ -30,5 +30,14 @@ discussion: |
   the hourglass penalty at the default HGTL is large, and a penalty on E resists plastic flow (that it
   is the cause of the short bar is not established). FORM 7 (no correction) breaks down at 6.2 us:
   the spacing of a face pair collapses and the step falls below DTMIN. The reference update
-  (TLSTRN 0.3) does not help in this version: the run stops at 14.2 us (step below DTMIN, after 13
-  updates); why is not yet known, so the large-strain remedy the issue asks for is not working.
+  (TLSTRN 0.3) does not help: the run stops at 16.2 us (step below DTMIN). Part of the earlier stop
+  (14.2 us) was the step's bookkeeping across updates, the product of each update's most compressed
+  pair ratio, which falls with every update even where the spacing does not; the step now follows the
+  new reference's nearest spacing (docs/formulations.md), and what stops the run is the face spacing
+  itself, which falls steadily to a tenth of the initial by 16 us. A step on h_ref after each update
+  (the new kernel is a sphere again) was tried and ran away (energy ratio 2.0 at 11 us). So the
+  large-strain remedy the issue asks for still does not work at this speed.
+  sph_form8_hg3 (SPHRUN_CONTROL_SPH HGTYP 3: the hourglass spring of the yielded pairs yields at their
+  yield strain, which takes two thirds of FORM 7's rebound error away on the paper's bar at 200 m/s)
+  stops at 17.5 us the same way: the stiffness of the default hourglass control is what keeps FORM 8's
+  face pairs apart at 373 m/s (HGTYP 2, viscous, likewise stops at 17 us).
