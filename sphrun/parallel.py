@@ -108,23 +108,28 @@ class ThreadChooser:
     ``block_s`` and ``MIN_CYCLES`` cycles alternating one thread and all (``PLAN``); it then runs
     the faster count (the more threads unless one thread is faster by ``margin``) until the next
     probe, ``period_s`` later; the period doubles while the choice stays the same (at most
-    ``max_period_s``) and falls back to ``period_s`` when it changes. On an idle machine the probes
+    ``max_period_s``) and falls back to ``period_s`` when it changes. A close call (the two rates
+    within ``close`` of each other, where the 0.2-s blocks on a busy machine can mislead) is probed
+    again ``recheck_s`` later: beside two busy processes a first probe that kept all cores left a
+    run there for 10 s (bench --loaded: 1759 of 2000 cycles at two threads, 0.70 × one thread's pace). On an idle machine the probes
     cost about 2 % of the run at first and less later. :attr:`record` says what was done
     (run.json ``thread_choice``): ``mode`` "auto", ``max_threads``, ``cycles_at`` (cycles run at
     each count, as observed: every cycle of a run that ends at ENDTIM or ENDCYC; not the cycle that
     a mid-cycle stop such as DTMIN ends),
-    ``probes``, ``switches``, ``choice`` (the count in use) and ``last_rates`` (cycles per second of
-    each count in the last probe)."""
+    ``probes``, ``switches``, ``choice`` (the count in use), ``last_rates`` (cycles per second of
+    each count in the last probe) and ``rechecks`` (close calls probed again soon)."""
 
     MIN_CYCLES = 3
 
     def __init__(self, threads: int, block_s: float = 0.2, period_s: float = 10.0, max_period_s: float = 80.0,
-                 warmup_s: float = 1.0, margin: float = 0.05, clock=None, set_threads=None):
+                 warmup_s: float = 0.25, margin: float = 0.05, close: float = 0.15, recheck_s: float = 2.0,
+                 clock=None, set_threads=None):
         import time
 
         self.most = int(threads)
         self.block_s, self.period_s, self.max_period_s = block_s, period_s, max_period_s
         self.warmup_s, self.margin = warmup_s, margin
+        self.close, self.recheck_s = close, recheck_s
         self.clock = clock or time.perf_counter
         self._set = set_threads or _numba_set
         self.current = self.most
@@ -135,7 +140,8 @@ class ThreadChooser:
         self._n = 0
         self._timed: dict[int, list[float]] = {}
         self.record = {"mode": "auto", "max_threads": self.most, "cycles_at": {str(self.most): 0, "1": 0},
-                       "probes": 0, "switches": 0, "choice": self.most, "last_rates": None}
+                       "probes": 0, "switches": 0, "choice": self.most, "last_rates": None,
+                       "rechecks": 0}
 
     @property
     def plan(self) -> tuple[int, ...]:
@@ -189,7 +195,12 @@ class ThreadChooser:
             self.period = min(2.0 * self.period, self.max_period_s)
         self.record["choice"] = best
         self._use(best)
-        self._next = now + self.period
+        hi, lo = max(rate.values()), min(rate.values())
+        if hi > 0 and (hi - lo) < self.close * hi:  # a close call (block noise on a busy machine): look again soon
+            self.record["rechecks"] += 1
+            self._next = now + min(self.recheck_s, self.period)
+        else:
+            self._next = now + self.period
 
     def observe(self, inner=None):
         """An observer for :meth:`sphrun.solver.integrator.Integrator.run`: :meth:`tick`, then ``inner``."""

@@ -25,7 +25,8 @@ it starts and always stops itself (:func:`busy_helpers`), with ``sphrun run``'s 
 (all cores, or one while one measures faster: :class:`sphrun.parallel.ThreadChooser`), all cores
 fixed and one thread, alternated: ``loaded_default_particle_steps_per_s``,
 ``loaded_single_thread_particle_steps_per_s``, ``loaded_all_threads_particle_steps_per_s`` and
-the details under ``loaded``. The idle numbers run all cores, fixed. Without ``--case``
+the details under ``loaded``; a loaded run is longer than an idle one (:data:`LOADED_CYCLES`), so that
+it measures the default's choice rather than its first second. The idle numbers run all cores, fixed. Without ``--case``
 it runs the paper case; ``--loaded-only`` leaves the idle numbers out.
 """
 
@@ -246,6 +247,10 @@ def machine() -> dict:
 
 
 CYCLES = {"taylor_bar_4k": 400, "taylor_bar_32k": 200, "taylor_bar_256k": 100, "taylor_bar_4k_form7": 400}
+#: cycles of a loaded run: long enough that the default's choice, not its start (all cores for the first
+#: ``ThreadChooser.warmup_s``, then a probe), sets the number; the paper run itself is about 16 000 cycles,
+#: 400 loaded cycles took 4 s, a quarter of it spent before the first choice
+LOADED_CYCLES = {"taylor_bar_4k": 2000, "taylor_bar_32k": 400, "taylor_bar_256k": 100, "taylor_bar_4k_form7": 2000}
 QUICK_CYCLES = 20
 HELPERS = 2
 
@@ -321,7 +326,7 @@ def bench(quick: bool = False, cases: list[str] | None = None, loaded: bool = Fa
             # where the time goes (a separate run of the same cycles, with its outputs)
             r["profile_ms_per_cycle"] = profile_case(CASES[name], cycles[name])
         if loaded:
-            ld = loaded_case(name, cycles[name], rounds=1 if quick else 2)
+            ld = loaded_case(name, QUICK_CYCLES if quick else LOADED_CYCLES[name], rounds=1 if quick else 2)
             r["loaded"] = ld
             r["loaded_default_particle_steps_per_s"] = ld["default_threads"]["particle_steps_per_s"]
             r["loaded_single_thread_particle_steps_per_s"] = ld["one_thread"]["particle_steps_per_s"]

@@ -148,6 +148,20 @@ def test_chooser_ties_go_to_all_cores():
     assert ch.record["probes"] >= 1 and ch.record["choice"] == 2
 
 
+def test_chooser_looks_again_soon_after_a_close_call():
+    """A probe whose two rates are within ``close`` is repeated ``recheck_s`` later, not a period later, so
+    one misleading probe on a busy machine costs seconds; a clear one waits the period (doubling)."""
+    clock, ch = _chooser({2: 0.0100, 1: 0.0098})  # 2 % apart: a close call, all cores kept
+    for _ in range(1000):  # 10 s: the probe at 1 s, then one every 2.8 s (2 s + its 0.8 s of blocks)
+        clock.cycle(ch)
+    assert ch.record["probes"] >= 3 and ch.record["rechecks"] == ch.record["probes"]
+    assert ch.record["choice"] == 2
+    clock, ch = _chooser({2: 0.01, 1: 0.016})  # clear: no recheck within the 10-s period
+    for _ in range(900):
+        clock.cycle(ch)
+    assert ch.record["probes"] == 1 and ch.record["rechecks"] == 0
+
+
 def test_chooser_with_one_core_does_nothing():
     clock = _Clock({1: 0.01})
     clock.threads = 1
