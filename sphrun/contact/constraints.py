@@ -20,6 +20,7 @@ wall acts on SPH particles and FEM nodes through one path. In a cycle (sphrun.so
 from __future__ import annotations
 
 import numpy as np
+from numba import njit
 
 from .rigidwall import apply_wall, moving_wall_step, wall_kinetic_energy
 from .ghostwall import Reflections
@@ -104,18 +105,32 @@ class MaxVelocity:
     def velocities(self, dt: float, t: float) -> None:
         maxv = self.maxv
         for b in self.bodies:
-            v = b.vh
-            speed = np.sqrt((v ** 2).sum(axis=1))
-            if maxv > 0:
-                over = (speed > maxv) & b.state.active
-                if over.any():
-                    b.deactivate(over)
-            else:
-                over = speed > -maxv
-                v[over] *= (-maxv / speed[over])[:, None]
+            over = np.zeros(len(b.vh), dtype=np.bool_)
+            if max_velocity(b.vh, b.state.active, maxv, over):  # none over the limit: nothing more to do
+                b.deactivate(over)
 
     def accelerations(self) -> None:
         pass
+
+
+@njit(cache=True)
+def max_velocity(v, active, maxv, over):
+    """MAXV on the velocities ``v`` (one compiled pass; the default 1e15 finds nothing): ``maxv`` > 0 marks
+    the active particles faster than it in ``over`` and returns their count; < 0 scales those faster than
+    −maxv down to that speed in place and returns 0. The speed is sqrt((v0² + v1²) + v2²), as NumPy's."""
+    count = 0
+    for i in range(v.shape[0]):
+        s = np.sqrt((v[i, 0] * v[i, 0] + v[i, 1] * v[i, 1]) + v[i, 2] * v[i, 2])
+        if maxv > 0.0:
+            if s > maxv and active[i]:
+                over[i] = True
+                count += 1
+        elif s > -maxv:
+            f = -maxv / s
+            v[i, 0] *= f
+            v[i, 1] *= f
+            v[i, 2] *= f
+    return count
 
 
 class Constraints:
