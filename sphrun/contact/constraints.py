@@ -23,7 +23,7 @@ import numpy as np
 from numba import njit
 
 from .rigidwall import apply_wall, moving_wall_step, wall_kinetic_energy
-from .ghostwall import Reflections
+from .ghostwall import GhostFriction, Reflections
 
 
 class SPC:
@@ -147,6 +147,8 @@ class Constraints:
         self.ghosts = Reflections(model.symmetry, model.walls, state, bodies) if reflect else None
         if self.ghosts is not None:
             self.items.insert(0, self.ghosts)
+            if any(w.ghost and w.fric > 0.0 for w in model.walls):  # after the kinematic walls, before MAXV
+                self.items.insert(self.items.index(self.walls) + 1, GhostFriction(self.ghosts))
 
     def velocities(self, dt: float, t: float) -> None:
         for c in self.items:

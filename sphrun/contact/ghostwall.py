@@ -41,8 +41,15 @@ the stress power of the face particles (their velocity gradient includes the gho
 kinetic energy account for the ghosts' work, so the energy ratio stays a check. The kinematic
 impulses still book stonewall energy (RWEN) as before.
 
-Friction (FRIC > 0) would need a tangential traction from the ghost normal force: not implemented,
-refused at model build; moving walls and FORM 7/8 likewise (docs/contact.md).
+**Friction** (FRIC = μ > 0): the mirror gives no shear traction, so :class:`GhostFriction` adds a
+Coulomb one. The ghosts' normal force on the body from the last force pass, N_w = F_w·n (this wall's
+share of F_g, above; it acts over the next kick), is shared among the particles that touch the wall and
+press on it (the touching test above with σ_nn < 0) in proportion to their normal traction times their
+area, ω_k = −σ_nn,k (m_k/ρ_k)^(2/3); each such particle's tangential velocity u_t is reduced by at most
+μ (N_w ω_k/Σω) Δt / m_k, never reversed (sliding: the full Coulomb impulse; sticking: u_t → 0). The
+kinetic energy this removes is booked as the wall's stonewall energy and the tangential impulse in its
+rwforc force, as the kinematic wall does with its own impulses (which keep their friction too). Moving
+walls and FORM 7/8 stay refused (docs/contact.md).
 """
 
 from __future__ import annotations
@@ -117,6 +124,58 @@ def _uncovered(x, use, covered, points, normals, reach):
     return False
 
 
+@njit(cache=True)
+def ghost_friction(x, v, m, rho, s, p, thick, active, idx, point, normal, finite, lvec, mvec, lenl, lenm, fric,
+                   normal_force, dt, out):
+    """The Coulomb friction of a ghost wall on points ``idx`` (:class:`GhostFriction`): out = [fx, fy, fz,
+    energy, contacts], the force on the wall (the tangential impulses / dt) and the kinetic energy removed."""
+    for a in range(5):
+        out[a] = 0.0
+    if normal_force <= 0.0 or fric <= 0.0:
+        return
+    nk = idx.shape[0]
+    w = np.zeros(nk)
+    total = 0.0
+    for t in range(nk):
+        k = idx[t]
+        if not active[k]:
+            continue
+        on, gap0, vn = _gap(x, v, thick, k, point, normal, finite, lvec, mvec, lenl, lenm)
+        if not on or gap0 > TOUCH * thick[k]:
+            continue
+        snn = -p[k]
+        for a in range(3):
+            for c in range(3):
+                snn += normal[a] * s[k, a, c] * normal[c]
+        if snn < 0.0 and rho[k] > 0.0:
+            w[t] = -snn * (m[k] / rho[k]) ** (2.0 / 3.0)
+            total += w[t]
+    if total <= 0.0:
+        return
+    for t in range(nk):
+        if w[t] == 0.0:
+            continue
+        k = idx[t]
+        vn = v[k, 0] * normal[0] + v[k, 1] * normal[1] + v[k, 2] * normal[2]
+        t0 = v[k, 0] - vn * normal[0]
+        t1 = v[k, 1] - vn * normal[1]
+        t2 = v[k, 2] - vn * normal[2]
+        vt = np.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+        if vt == 0.0:
+            continue
+        red = min(vt, fric * normal_force * (w[t] / total) * dt / m[k]) / vt
+        e0 = v[k, 0] * v[k, 0] + v[k, 1] * v[k, 1] + v[k, 2] * v[k, 2]
+        v[k, 0] -= red * t0
+        v[k, 1] -= red * t1
+        v[k, 2] -= red * t2
+        e1 = v[k, 0] * v[k, 0] + v[k, 1] * v[k, 1] + v[k, 2] * v[k, 2]
+        out[0] += m[k] * red * t0 / dt
+        out[1] += m[k] * red * t1 / dt
+        out[2] += m[k] * red * t2 / dt
+        out[3] += 0.5 * m[k] * (e0 - e1)
+        out[4] += 1.0
+
+
 class Reflections:
     """The ghost source of the SPH bodies: symmetry planes and ghost walls (planes first, then walls),
     and the ghost walls' share of the force pass in rwforc."""
@@ -146,6 +205,7 @@ class Reflections:
         # unit normals of every reflecting plane, for the split of the ghosts' force (module docstring)
         self.all_normals = np.array([pl.normal for pl in self.planes], dtype=np.float64).reshape(-1, 3)
         self.plane_points = np.array([pl.point for pl in self.planes], dtype=np.float64).reshape(-1, 3)
+        self.ghost_normal = np.zeros(k)  # each ghost wall's ghosts' normal push of the last force pass
 
     # -- the ghost source of sph.passes.PairPasses ---------------------------------------------------------
     def ghosts(self, x: np.ndarray, use: np.ndarray, band: float):
@@ -201,7 +261,35 @@ class Reflections:
         else:
             c = np.linalg.lstsq(self.all_normals.T, F, rcond=None)[0]
             shares = [c[len(self.sym) + q] * self.normals[q] for q in range(len(self.gwalls))]
-        for (j, w), f in zip(self.gwalls, shares):
+        for q, ((j, w), f) in enumerate(zip(self.gwalls, shares)):
             ws = self.state.walls[j]
             ws.force[:] -= f
             ws.normal_force = float(-(ws.force @ np.asarray(w.normal, dtype=np.float64)))
+            self.ghost_normal[q] = float(f @ self.normals[q])  # the ghosts' push, for GhostFriction
+
+
+class GhostFriction:
+    """Coulomb friction of the ghost walls with FRIC > 0 (module docstring), on v^(n+½) after the kinematic
+    walls (whose rwforc force of the step it adds to), from the ghosts' normal force of the last force pass."""
+
+    def __init__(self, reflections: Reflections):
+        self.r = reflections
+        self.out = np.zeros(5)
+
+    def velocities(self, dt: float, t: float) -> None:
+        r = self.r
+        for q, (j, w) in enumerate(r.gwalls):
+            if w.fric <= 0.0 or not (w.birth <= t <= w.death) or dt <= 0.0:
+                continue
+            ws = r.state.walls[j]
+            for b in r.bodies:
+                st = b.state
+                held = st.active if b.model.control.icont == 1 else np.ones(b.n, dtype=np.bool_)
+                ghost_friction(st.x, b.vh, b.mass, st.rho, st.s, st.p, b.thick, held, w.particles, r.points[q],
+                               r.normals[q], r.finite[q], r.lvecs[q], r.mvecs[q], r.lens[q, 0], r.lens[q, 1],
+                               float(w.fric), r.ghost_normal[q], dt, self.out)
+                ws.force[:] += self.out[:3]
+                ws.energy += float(self.out[3])
+
+    def accelerations(self) -> None:
+        pass

@@ -20,7 +20,11 @@ wall is pushed towards it by its neighbours every step and stopped again; it doe
 neither the wall nor the stresses do work on it, and this measure gives it no energy (the
 difference of the kicked and constrained velocities would count ½m(aΔt)² every step and grow
 with the contact time). A point arriving at speed v loses ½mv², the energy of a perfectly
-inelastic point impact.
+inelastic point impact. With friction the tangential part is booked from the kicked velocity instead,
+½ m_k (|v_t,kicked|² − |v_t,new|²), the energy the friction takes (as for the moving wall): a point
+dragged along the wall by its neighbours is kicked forward and slowed again every step, and the
+half-step measure missed what the friction took back of each kick (an oblique elastic bar at FRIC 0.2
+lost 20 % of its energy from the balance, 0.80; with this booking, docs/contact.md).
 
 Reported velocities: the loop reports v^(n+1) = v^(n+½) + ½Δt a^(n+1); for a point sitting at the
 contact distance the normal part of a^(n+1) towards the wall is dropped from that estimate (the
@@ -131,11 +135,14 @@ def _apply_wall(x, v, vold, m, thick, active, idx, point, normal, fric, finite, 
         dv0 = dvn * normal[0]
         dv1 = dvn * normal[1]
         dv2 = dvn * normal[2]
+        kick_t = 0.0  # with friction: the tangential kick of the step, which the friction may take back
         if fric > 0.0:
             t0 = v[k, 0] - vn * normal[0]
             t1 = v[k, 1] - vn * normal[1]
             t2 = v[k, 2] - vn * normal[2]
             vt = np.sqrt(t0 * t0 + t1 * t1 + t2 * t2)
+            von = vold[k, 0] * normal[0] + vold[k, 1] * normal[1] + vold[k, 2] * normal[2]
+            kick_t = vt * vt - (e0 - von * von)
             if vt > 0.0:
                 red = min(vt, fric * dvn) / vt
                 dv0 -= red * t0
@@ -145,7 +152,7 @@ def _apply_wall(x, v, vold, m, thick, active, idx, point, normal, fric, finite, 
         v[k, 1] += dv1
         v[k, 2] += dv2
         e1 = v[k, 0] * v[k, 0] + v[k, 1] * v[k, 1] + v[k, 2] * v[k, 2]
-        en += 0.5 * m[k] * (e0 - e1)
+        en += 0.5 * m[k] * (e0 - e1 + kick_t)
         fx -= m[k] * dv0 / dt
         fy -= m[k] * dv1 / dt
         fz -= m[k] * dv2 / dt

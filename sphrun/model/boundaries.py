@@ -240,7 +240,7 @@ def _ghost_walls(deck, b, formulation) -> dict:
 
 
 def _check_ghost_walls(b, ghost_walls: dict, walls: list) -> None:
-    """Every RWID names a wall; moving walls and friction refused; the interpretation recorded."""
+    """Every RWID names a wall; moving walls refused; the interpretation (and friction's) recorded."""
     by_id = {w.wid: w for w in walls}
     for wid, (e, where) in ghost_walls.items():
         w = by_id.get(wid)
@@ -252,9 +252,10 @@ def _check_ghost_walls(b, ghost_walls: dict, walls: list) -> None:
             raise ModelError(f"ghost particles at the moving wall {wid} are not implemented in sphrun", where,
                              e.full_name, "RWID", expected="a fixed *RIGIDWALL_PLANAR")
         if w.fric > 0.0:
-            raise ModelError(f"ghost particles at wall {wid} with FRIC {w.fric:g} are not implemented in sphrun (the "
-                             "mirror gives no shear traction; a Coulomb term on the ghost normal force is not written "
-                             "yet)", where, e.full_name, "RWID", expected="a frictionless wall (FRIC = 0)")
+            b.note(f"SPHRUN_RIGIDWALL_GHOST: wall {wid} FRIC {w.fric:g}: the mirror gives no shear traction, so the "
+                   "ghosts' normal force is shared among the particles pressing on the wall (by normal traction times "
+                   "area) and each one's tangential velocity is reduced by at most FRIC times its share's impulse "
+                   "(Coulomb; docs/contact.md); the kinematic impulses keep their own friction")
         b.note(f"SPHRUN_RIGIDWALL_GHOST: wall {wid} mirrors the particles it tracks within the search reach of its "
                "plane while they are in contact (compressive normal stress, or touching and not moving away): "
                "complete kernel support at the wall, beside its kinematic constraint (docs/contact.md)")

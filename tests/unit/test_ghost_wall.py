@@ -4,7 +4,10 @@
   wall tracks, corner images of a symmetry plane and the wall tagged with the wall;
 * the contact criterion on hand-made states (touching and pressing, in tension and leaving, the
   compressed neighbours of a touching particle, a compressed particle with no touching neighbour);
-* the deck: an unknown wall, a moving wall, friction and FORM 7/8 refused with file, field, exit code 2;
+* the deck: an unknown wall, a moving wall and FORM 7/8 refused with file, field, exit code 2;
+* friction: an oblique elastic bar slides on the wall (kinematic and ghost), so the tangential momentum
+  it loses is FRIC times the normal momentum it receives (Coulomb), and the energy it dissipates is
+  booked (the ratio converges to 1 with the step);
 * the exact elastic bar (uniaxial strain, 1D wave theory, validation-data.md section 2) on a ghost
   wall: contact time, rebound, the impedance force A rho c v, the energy ratio, and momentum: the
   impulse the wall's rwforc force gives (ghost forces and kinematic impulses) equals the momentum the
@@ -128,10 +131,9 @@ def test_bad_ghost_wall_decks_are_refused(tmp_path, extra, field, words):
 
 
 @pytest.mark.parametrize("wall,words", [
-    ("RIGIDWALL_PLANAR_ID: {ID: 1, XH: 1.0, FRIC: 0.2}", "FRIC 0.2"),
     ("RIGIDWALL_PLANAR_MOVING_ID: {ID: 1, XH: 1.0, MASS: 1.0}", "moving wall 1"),
 ])
-def test_ghost_wall_refuses_friction_and_moving_walls(tmp_path, wall, words):
+def test_ghost_wall_refuses_moving_walls(tmp_path, wall, words):
     text = BAR.replace("RIGIDWALL_PLANAR_ID: {ID: 1, TITLE: rigid wall x = 0, XH: 1.0}", wall)
     deck = tmp_path / "bar.yaml"
     deck.write_text(text + "SPHRUN_RIGIDWALL_GHOST: {RWID: 1}\n")
@@ -309,3 +311,56 @@ def test_the_lists_keep_every_mirror_pair_while_a_bar_crosses_a_gap_to_a_ghost_w
     assert res.stop_reason == "endtim"
     assert seen["xmin"] < 0.3 and float(run.bodies[0].vh[:, 0].min()) > 0.0  # it struck the wall and rebounded
     assert seen["near"] > 10 and seen["missing"] == 0, seen
+
+
+# --- friction: Coulomb on an oblique elastic bar -----------------------------------------------------------
+OBLIQUE = """\
+TITLE: oblique elastic bar on a wall with friction
+CONTROL_TERMINATION: {ENDTIM: 1.2e-5}
+CONTROL_SPH: {NCBS: 1, FORM: 1}
+CONTROL_BULK_VISCOSITY: {Q1: 0.0, Q2: 0.0}
+SECTION_SPH: {SECID: 1, CSLH: 1.2}
+MAT_ELASTIC: {MID: 1, RO: 7.87e-9, E: 2.05e5, PR: 0.0}
+PART: {HEADING: bar, PID: 1, SECID: 1, MID: 1}
+SPHRUN_SPH_CYLINDER: {PID: 1, R: 3.0, L: 20.0, PITCH: 1.0}
+INITIAL_VELOCITY_GENERATION: {ID: 1, STYP: 2, VX: -1000.0, VY: 2000.0}
+RIGIDWALL_PLANAR_ID: {ID: 1, XH: 1.0, FRIC: 0.2}
+"""
+
+
+def _oblique(ghost, tssfac=0.9):
+    text = OBLIQUE + f"CONTROL_TIMESTEP: {{TSSFAC: {tssfac}}}\n" + ("SPHRUN_RIGIDWALL_GHOST: {RWID: 1}\n" if ghost else "")
+    run = Integrator(_build(text))
+    st = run.run().state
+    m = run.sph.mass
+    p0 = (m[:, None] * run.model.particles.v).sum(axis=0)
+    p1 = (m[:, None] * st.v).sum(axis=0)
+    return run, p0, p1
+
+
+@pytest.mark.parametrize("ghost", [False, True])
+def test_friction_takes_fric_times_the_normal_impulse_from_a_sliding_bar(ghost):
+    """1 m/s into the wall, 2 m/s along it, FRIC 0.2: the bar rebounds (normal impulse about 2 m v_n) and
+    slides throughout (0.2 of that is 0.4 m/s of its 2 m/s), so Coulomb's law gives the tangential
+    momentum lost as exactly FRIC times the normal momentum gained, whichever force carries the contact
+    (the kinematic impulses, or on the ghost wall mostly the ghosts)."""
+    run, p0, p1 = _oblique(ghost)
+    dn, dt_ = p1[0] - p0[0], p0[1] - p1[1]
+    assert dn > 1.8 * abs(p0[0]) and p1[1] > 0.5 * p0[1]  # rebounded, still sliding
+    assert dt_ / dn == pytest.approx(0.2, rel=0.01)
+    assert abs(p1[2] - p0[2]) < 1e-6 * abs(p0[1])  # no sideways drift
+    notes = " ".join(run.model.interpretations)
+    assert ("FRIC 0.2: the mirror gives no shear traction" in notes) == ghost
+
+
+@pytest.mark.parametrize("ghost", [False, True])
+def test_friction_energy_is_booked_to_first_order_in_the_step(ghost):
+    """The energy the friction takes is booked as stonewall energy (from the kicked tangential velocity):
+    the energy ratio's error halves with the step (before, the half-step measure lost 20 % of the energy
+    of this bar from the balance whatever the step: ratio 0.80)."""
+    r = {}
+    for ts in (0.9, 0.45):
+        run, _, _ = _oblique(ghost, ts)
+        r[ts] = run.state.energy_ratio
+    e9, e45 = abs(r[0.9] - 1.0), abs(r[0.45] - 1.0)
+    assert e9 < 0.03 and e45 < 0.6 * e9
