@@ -24,6 +24,8 @@ runs:
                                                              "CONTROL_TERMINATION.ENDTIM=3.5e-5"]}
   form8_y377: {set: ["CONTROL_SPH.FORM=8", "CONTROL_TERMINATION.DTMIN=0.1", "MAT_PLASTIC_KINEMATIC.SIGY=377"]}
   diss2_y377: {set: ["SPHRUN_CONTROL_SPH.DISS=2", "MAT_PLASTIC_KINEMATIC.SIGY=377"]}
+  fric01: {set: ["RIGIDWALL_PLANAR_ID.FRIC=0.1"]}
+  ghost_fric01: {set: ["SPHRUN_RIGIDWALL_GHOST.RWID=1", "RIGIDWALL_PLANAR_ID.FRIC=0.1"]}
 reference_label: experiment (Wilkins & Guinan 1973)
 reference_values: {final_length: 16.50, face_diameter: 16.60, face_diameter_p99: 16.60}
 profile: al_wilkins_373
@@ -59,3 +61,11 @@ discussion: |
     -17 %), which a constant flow stress cannot fix either: a hardening, rate-dependent card (Johnson-Cook
     for 6061-T6) is the next step for this case. The FEM's face diameters are not a reference: the rim of
     its face folds back (decks/taylor_bar_al_wilkins_fem.yaml).
+  * Friction at the anvil (FRIC 0.1, Coulomb; with the ghost wall, the ghosts' normal force shared by
+    traction, docs/contact.md). With the kinematic wall (fric01) the bar is a little longer and narrower
+    than FORM 0's (13.87 mm, p99 face 20.65 mm, profile rms 1.74 mm against 13.48, 21.01, 2.15), far from
+    the measured shape. With the ghost wall (ghost_fric01) it is longer than the frictionless ghost wall's
+    (13.64 against 13.03 mm) and its profile closer (rms 2.10 against 2.56 mm), but its p99 face is wider
+    (20.18 against 18.80 mm), which is not understood yet, and it books 1.3 % too much energy (the
+    friction energy is first order in the step). WG's anvil friction is not reported, so FRIC is not a
+    parameter to fit here.
