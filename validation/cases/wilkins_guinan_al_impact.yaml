@@ -66,6 +66,8 @@ discussion: |
     than FORM 0's (13.87 mm, p99 face 20.65 mm, profile rms 1.74 mm against 13.48, 21.01, 2.15), far from
     the measured shape. With the ghost wall (ghost_fric01) it is longer than the frictionless ghost wall's
     (13.64 against 13.03 mm) and its profile closer (rms 2.10 against 2.56 mm), but its p99 face is wider
-    (20.18 against 18.80 mm), which is not understood yet, and it books 1.3 % too much energy (the
-    friction energy is first order in the step). WG's anvil friction is not reported, so FRIC is not a
+    (20.18 against 18.80 mm): without friction the rim lifts off the ghost wall into a skirt just above
+    the face (final state: radius 8.6 mm in the layer z < 0.4 mm, 11.9 mm at z = 0.8-1.5 mm), with
+    friction more of it stays on the wall (9.25 mm at the face, 10.9 mm above). It books 1.3 % too much
+    energy (the friction energy is first order in the step). WG's anvil friction is not reported, so FRIC is not a
     parameter to fit here.
