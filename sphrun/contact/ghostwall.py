@@ -205,7 +205,6 @@ class Reflections:
         # unit normals of every reflecting plane, for the split of the ghosts' force (module docstring)
         self.all_normals = np.array([pl.normal for pl in self.planes], dtype=np.float64).reshape(-1, 3)
         self.plane_points = np.array([pl.point for pl in self.planes], dtype=np.float64).reshape(-1, 3)
-        self.ghost_normal = np.zeros(k)  # each ghost wall's ghosts' normal push of the last force pass
 
     # -- the ghost source of sph.passes.PairPasses ---------------------------------------------------------
     def ghosts(self, x: np.ndarray, use: np.ndarray, band: float):
@@ -265,7 +264,7 @@ class Reflections:
             ws = self.state.walls[j]
             ws.force[:] -= f
             ws.normal_force = float(-(ws.force @ np.asarray(w.normal, dtype=np.float64)))
-            self.ghost_normal[q] = float(f @ self.normals[q])  # the ghosts' push, for GhostFriction
+            ws.ghost_push = float(f @ self.normals[q])  # the ghosts' push, for GhostFriction (saved state)
 
 
 class GhostFriction:
@@ -287,7 +286,7 @@ class GhostFriction:
                 held = st.active if b.model.control.icont == 1 else np.ones(b.n, dtype=np.bool_)
                 ghost_friction(st.x, b.vh, b.mass, st.rho, st.s, st.p, b.thick, held, w.particles, r.points[q],
                                r.normals[q], r.finite[q], r.lvecs[q], r.mvecs[q], r.lens[q, 0], r.lens[q, 1],
-                               float(w.fric), r.ghost_normal[q], dt, self.out)
+                               float(w.fric), ws.ghost_push, dt, self.out)
                 ws.force[:] += self.out[:3]
                 ws.energy += float(self.out[3])
 

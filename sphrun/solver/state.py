@@ -47,6 +47,7 @@ class WallState:
     velocity: float = 0.0  # its velocity along n during the last step, u^(n-1/2) at t (V0 at t = 0)
     mass: float = 0.0  # MASS of a moving wall (0: fixed wall, or not started yet)
     kinetic_energy: float = 0.0  # 1/2 MASS velocity^2 (in the glstat kinetic energy)
+    ghost_push: float = 0.0  # a ghost wall: its ghosts' normal force on the body in the last force pass (friction)
 
 
 @dataclass

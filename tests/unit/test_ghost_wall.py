@@ -214,9 +214,15 @@ def test_ghosts_out_of_contact_change_nothing():
         assert np.array_equal(getattr(a, k), getattr(b, k)), k
 
 
-def test_a_restored_ghost_wall_run_continues_bitwise():
+@pytest.mark.parametrize("fric", [False, True])
+def test_a_restored_ghost_wall_run_continues_bitwise(fric):
+    """Also with friction: the ghosts' normal force of the last force pass, which the next cycle's friction
+    uses, is part of the saved state (the wall's)."""
     text = GHOST_BAR.replace("CONTROL_TERMINATION: {ENDTIM: 3.0e-5}\n", "CONTROL_TERMINATION: {ENDTIM: 3.0e-5, "
                                                                          "ENDCYC: 50}\n")
+    if fric:
+        text = OBLIQUE + "SPHRUN_RIGIDWALL_GHOST: {RWID: 1}\nCONTROL_TERMINATION: {ENDTIM: 1.2e-5, ENDCYC: 50}\n"
+        text = text.replace("CONTROL_TERMINATION: {ENDTIM: 1.2e-5}\n", "", 1)
     ref = Integrator(_build(text)).run().state
     first = Integrator(_build(text))
     saved = {}
