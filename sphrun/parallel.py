@@ -111,7 +111,8 @@ class ThreadChooser:
     ``max_period_s``) and falls back to ``period_s`` when it changes. A close call (the two rates
     within ``close`` of each other, where the 0.2-s blocks on a busy machine can mislead) is probed
     again ``recheck_s`` later: beside two busy processes a first probe that kept all cores left a
-    run there for 10 s (bench --loaded: 1759 of 2000 cycles at two threads, 0.70 × one thread's pace). On an idle machine the probes
+    run there for 10 s (bench --loaded: 1759 of 2000 cycles at two threads, 0.70 × one thread's
+    pace). On an idle machine the probes
     cost about 2 % of the run at first and less later. :attr:`record` says what was done
     (run.json ``thread_choice``): ``mode`` "auto", ``max_threads``, ``cycles_at`` (cycles run at
     each count, as observed: every cycle of a run that ends at ENDTIM or ENDCYC; not the cycle that

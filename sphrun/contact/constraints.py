@@ -101,13 +101,17 @@ class MaxVelocity:
     def __init__(self, maxv: float, bodies):
         self.maxv = float(maxv)
         self.bodies = [b for b in bodies if b.kind == "sph"]
+        self._over = {}  # per body: the mask max_velocity marks (kept clear between cycles)
 
     def velocities(self, dt: float, t: float) -> None:
         maxv = self.maxv
         for b in self.bodies:
-            over = np.zeros(len(b.vh), dtype=np.bool_)
+            over = self._over.get(id(b))
+            if over is None or len(over) != len(b.vh):
+                over = self._over[id(b)] = np.zeros(len(b.vh), dtype=np.bool_)
             if max_velocity(b.vh, b.state.active, maxv, over):  # none over the limit: nothing more to do
                 b.deactivate(over)
+                over[:] = False
 
     def accelerations(self) -> None:
         pass

@@ -64,6 +64,16 @@ FAR = 1.0e30  # where a ghost out of contact is parked in the pair tables (outsi
 TOUCH = 1e-3  # a particle touches the wall when its gap to the contact distance is at most TOUCH t_k
 
 
+@njit(cache=True, inline="always")
+def _normal_stress(s, p, k, nrm):
+    """σ_nn = n·(s_k − p_k I)·n of point k."""
+    snn = -p[k]
+    for a in range(3):
+        for c in range(3):
+            snn += nrm[a] * s[k, a, c] * nrm[c]
+    return snn
+
+
 @njit(cache=True)
 def contact_flags(src, tag, nw, x, v, s, p, thick, live, points, normals, finite, lvecs, mvecs, lens):
     """(touching, compressed) (nw, n) of the ghosts' sources: touching the wall and pressing on it
@@ -80,10 +90,7 @@ def contact_flags(src, tag, nw, x, v, s, p, thick, live, points, normals, finite
         on, gap0, vn = _gap(x, v, thick, k, points[w], nrm, finite[w], lvecs[w], mvecs[w], lens[w, 0], lens[w, 1])
         if not on:
             continue
-        snn = -p[k]
-        for a in range(3):
-            for c in range(3):
-                snn += nrm[a] * s[k, a, c] * nrm[c]
+        snn = _normal_stress(s, p, k, nrm)
         comp[w, k] = snn < 0.0
         touch[w, k] = gap0 <= TOUCH * thick[k] and (snn < 0.0 or vn <= 0.0)
     return touch, comp
@@ -143,10 +150,7 @@ def ghost_friction(x, v, m, rho, s, p, thick, active, idx, point, normal, finite
         on, gap0, vn = _gap(x, v, thick, k, point, normal, finite, lvec, mvec, lenl, lenm)
         if not on or gap0 > TOUCH * thick[k]:
             continue
-        snn = -p[k]
-        for a in range(3):
-            for c in range(3):
-                snn += normal[a] * s[k, a, c] * normal[c]
+        snn = _normal_stress(s, p, k, normal)
         if snn < 0.0 and rho[k] > 0.0:
             w[t] = -snn * (m[k] / rho[k]) ** (2.0 / 3.0)
             total += w[t]
@@ -282,11 +286,14 @@ class GhostFriction:
                 continue
             ws = r.state.walls[j]
             for b in r.bodies:
+                pts = b.wall_points(w, b.model.control.icont)  # the points the wall tracks, as the kinematic wall
+                if pts is None:
+                    continue
+                x, v, _vold, m, thick, held, idx = pts
                 st = b.state
-                held = st.active if b.model.control.icont == 1 else np.ones(b.n, dtype=np.bool_)
-                ghost_friction(st.x, b.vh, b.mass, st.rho, st.s, st.p, b.thick, held, w.particles, r.points[q],
-                               r.normals[q], r.finite[q], r.lvecs[q], r.mvecs[q], r.lens[q, 0], r.lens[q, 1],
-                               float(w.fric), ws.ghost_push, dt, self.out)
+                ghost_friction(x, v, m, st.rho, st.s, st.p, thick, held, idx, r.points[q], r.normals[q],
+                               r.finite[q], r.lvecs[q], r.mvecs[q], r.lens[q, 0], r.lens[q, 1], float(w.fric),
+                               ws.ghost_push, dt, self.out)
                 ws.force[:] += self.out[:3]
                 ws.energy += float(self.out[3])
 

@@ -185,7 +185,8 @@ def _correction_bound(b: Builder, has_sph: bool, spec: forms.FormSpec | None, kw
 
 
 def _hourglass_type(b: Builder, spec: forms.FormSpec | None, kw: dict) -> None:
-    """SPHRUN_CONTROL_SPH HGTYP: the FORM 7/8 hourglass force of yielded pairs (stiffness or viscous)."""
+    """SPHRUN_CONTROL_SPH HGTYP: the FORM 7/8 hourglass force of yielded pairs (1 stiffness, 2 viscous,
+    3 a yielding spring; 0 the form's default, forms.HG_TYPE_DEFAULT)."""
     ext = b.deck.first("SPHRUN_CONTROL_SPH")
     typ = ext["HGTYP"] if ext is not None and ext["HGTYP"] is not None else 0
     if spec is None or not spec.total_lagrangian:

@@ -182,9 +182,7 @@ class ReferencePairs:
         FORM 8, TLSTRN 0.3: below DTMIN after 13 updates)."""
         n = self.body.n
         lst = self.lists
-        ie = self.ext(inter)
-        row = np.repeat(np.arange(n), np.diff(lst.off))
-        ok = ie[lst.nb] & inter[row]
+        row, ok = self._interacting_entries(inter)
         d = np.full(n, np.inf)
         np.minimum.at(d, row[ok], np.linalg.norm(Xe[lst.nb[ok]] - Xe[row[ok]], axis=1))
         sp = self.body.spacing
@@ -248,16 +246,26 @@ class ReferencePairs:
         a_alpha, a_beta = self.av
         tl.forces(n, lst.off, lst.nb, self._Xe, x, v, self._V0e, self._me, lst.dwr, lst.w0, self.Q, Fc, self._Ee,
                   self.ext(st.rho), self.ext(b.c), self._he, self.ext(inter), a_alpha, a_beta, self.hg, acc, heat,
-                  self.fhg, self.ext(st.epsp), self.hg_type, self.ext(st.yield_stress), lst.dp, self.diss, self.rs_eta)
+                  self.fhg, *self._plastic_rows(), lst.dp, self.diss, self.rs_eta)
+
+    def _interacting_entries(self, inter: np.ndarray) -> tuple[np.ndarray, np.ndarray]:
+        """(row of each list entry, whether both its particles interact)."""
+        lst = self.lists
+        row = np.repeat(np.arange(self.body.n), np.diff(lst.off))
+        return row, self.ext(inter)[lst.nb] & inter[row]
+
+    def _plastic_rows(self):
+        """(epsp, hg_type, yield stress) for the force pass: over real + ghost rows where HGTYP 2/3 read them;
+        HGTYP 1 never does (the pass tests the type first), so no ghost rows are made for it."""
+        st = self.body.state
+        if self.hg_type == 1:
+            return st.epsp, 1, st.yield_stress
+        return self.ext(st.epsp), self.hg_type, self.ext(st.yield_stress)
 
     def neighbour_counts(self, inter: np.ndarray, out: np.ndarray) -> None:
         """Interacting reference neighbours of each real particle."""
-        lst = self.lists
-        ie = self.ext(inter)
-        n = self.body.n
-        row = np.repeat(np.arange(n), np.diff(lst.off))
-        ok = ie[lst.nb] & inter[row]
-        out[:] = np.bincount(row[ok], minlength=n)
+        row, ok = self._interacting_entries(inter)
+        out[:] = np.bincount(row[ok], minlength=self.body.n)
 
     def save(self) -> dict:
         import copy
