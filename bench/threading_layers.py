@@ -12,8 +12,11 @@ that neighbouring numbers saw the same load. Every run records the load average 
 
 * ``spin``: GNU OpenMP with its own default spin (``GOMP_SPINCOUNT=300000``, what libgomp does when
   no wait policy is set; sphrun's start-up leaves a user's setting alone), 2 threads;
-* ``passive``: ``OMP_WAIT_POLICY=PASSIVE`` (sphrun's start-up default), 2 threads;
-* ``spin10k``: ``GOMP_SPINCOUNT=10000`` (a short spin), 2 threads;
+* ``passive``: ``OMP_WAIT_POLICY=PASSIVE`` (sphrun's start-up default until 2026-12-25), 2 threads;
+* ``spin10k``, ``spin30k``, ``spin100k``: ``GOMP_SPINCOUNT`` 10 000, 30 000, 100 000 (short spins), 2 threads;
+* ``passive_spin30k``: ``OMP_WAIT_POLICY=PASSIVE`` and ``GOMP_SPINCOUNT=30000`` (sphrun's start-up default
+  since 2026-12-25), 2 threads;
+* ``active``: ``OMP_WAIT_POLICY=ACTIVE`` (spin for good), 2 threads;
 * ``workqueue``: ``NUMBA_THREADING_LAYER=workqueue`` (Numba's own pool: waits by sleeping), 2 threads;
 * ``tbb``: ``NUMBA_THREADING_LAYER=tbb`` (work stealing; needs libtbb.so.12: ``pip install tbb``, or
   the tbb wheel unpacked and ``--tbb-lib`` naming its lib/ folder, put on ``LD_LIBRARY_PATH`` for
@@ -22,7 +25,8 @@ that neighbouring numbers saw the same load. Every run records the load average 
 * ``one_thread``: 1 thread (sphrun's default policy);
 * ``sphrun_default``: nothing set: sphrun's start-up choice (:mod:`sphrun.parallel`), 2 threads;
 * ``auto``: as ``sphrun_default``, with ``sphrun run``'s default thread count: all cores, or one
-  thread while one measures faster (:class:`sphrun.parallel.ThreadChooser`).
+  thread while one measures faster (:class:`sphrun.parallel.ThreadChooser`); ``auto_spin30k``,
+  ``auto_spin100k`` the same with ``GOMP_SPINCOUNT`` set (and so no policy set by sphrun).
 """
 
 from __future__ import annotations
@@ -38,11 +42,17 @@ CONFIGS = {
     "spin": ({"GOMP_SPINCOUNT": "300000"}, 2),
     "passive": ({"OMP_WAIT_POLICY": "PASSIVE"}, 2),
     "spin10k": ({"GOMP_SPINCOUNT": "10000"}, 2),
+    "active": ({"OMP_WAIT_POLICY": "ACTIVE"}, 2),
+    "spin30k": ({"GOMP_SPINCOUNT": "30000"}, 2),
+    "spin100k": ({"GOMP_SPINCOUNT": "100000"}, 2),
+    "passive_spin30k": ({"OMP_WAIT_POLICY": "PASSIVE", "GOMP_SPINCOUNT": "30000"}, 2),
     "workqueue": ({"NUMBA_THREADING_LAYER": "workqueue"}, 2),
     "tbb": ({"NUMBA_THREADING_LAYER": "tbb"}, 2),
     "one_thread": ({}, 1),
     "sphrun_default": ({}, 2),
     "auto": ({}, 0),
+    "auto_spin30k": ({"GOMP_SPINCOUNT": "30000"}, 0),
+    "auto_spin100k": ({"GOMP_SPINCOUNT": "100000"}, 0),
 }
 CLEARED = ("OMP_WAIT_POLICY", "GOMP_SPINCOUNT", "KMP_BLOCKTIME", "NUMBA_THREADING_LAYER", "SPHRUN_THREADING_SET")
 

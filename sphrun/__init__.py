@@ -13,9 +13,10 @@ See ``docs/architecture.md`` for the data flow: deck -> model -> solver -> write
     r.metrics["head_ux_max"], r.run_info["stop_reason"]
     again = sphrun.open_run("tb.out")
 
-Importing sphrun is cheap: each function imports what it needs when called. It sets one default in
-the environment, before Numba loads its threading layer: ``OMP_WAIT_POLICY=PASSIVE``, unless the user
-chose a layer or wait policy (:mod:`sphrun.parallel`).
+Importing sphrun is cheap: each function imports what it needs when called. It sets two defaults in
+the environment, before Numba loads its threading layer: ``OMP_WAIT_POLICY=PASSIVE`` and
+``GOMP_SPINCOUNT=30000`` (threads spin briefly, then sleep), unless the user chose a layer or wait
+policy (:mod:`sphrun.parallel`).
 """
 
 from .parallel import configure as _configure_threads

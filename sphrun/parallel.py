@@ -11,15 +11,22 @@ well below one thread (3.2-3.6e5, issue 16).
 
 :func:`configure` (called when ``sphrun`` is imported, before Numba is) therefore sets
 ``OMP_WAIT_POLICY=PASSIVE`` (a thread that waits sleeps at once; both OpenMP runtimes read it
-when they load) unless the user has set it, or one of the variables that name a policy of their
-own (``GOMP_SPINCOUNT``, ``KMP_BLOCKTIME``, ``KMP_LIBRARY``), or ``NUMBA_THREADING_LAYER``: a
-user's explicit choice is never overridden. Where Numba's threads started before sphrun was
+when they load) and ``GOMP_SPINCOUNT=30000`` unless the user has set one of them, or one of the
+variables that name a policy of their own (``KMP_BLOCKTIME``, ``KMP_LIBRARY``), or
+``NUMBA_THREADING_LAYER``: a user's explicit choice is never overridden. GNU OpenMP (libgomp, the
+layer of Numba's wheels) takes its spin count from ``GOMP_SPINCOUNT`` over the policy, so its
+threads spin about 0.3-1 ms before they sleep: a sleeping thread costs 30-60 µs to wake on a
+virtual machine (an empty region 50 µs passive, 1.7 µs spinning; bench/README.md), and a cycle
+starts a dozen regions with gaps of tens of µs between them, which this spin bridges, while a
+spin shorter than the scheduler's time slice stays harmless beside busy processes (100 000 spins,
+1-3 ms, were not). Intel OpenMP ignores ``GOMP_SPINCOUNT`` and stays passive. Where Numba's threads started before sphrun was
 imported (a notebook that ran parallel code first) it sets nothing: the policy is fixed by then.
-The measurements behind the choice are in bench/README.md ("Threading"): on an idle machine the
-passive policy costs nothing measurable; beside busy processes two spinning threads ran at
-0.05-0.35 × one thread, two passive ones mostly at 0.93-1.34 × (1.34 beside two busy helpers
-alone), in some windows at 0.51-0.63 ×: the static split of a region still waits for the thread
-that shares its core.
+The measurements behind the choice are in bench/README.md ("Threading"): beside busy processes
+two threads with the default spin (300 000) ran at 0.05-0.35 × one thread, two passive ones mostly
+at 0.93-1.34 × (1.34 beside two busy helpers alone), in some windows at 0.51-0.63 ×: the static
+split of a region still waits for the thread that shares its core; on an idle Zen 5 the short
+spin runs the paper case 1.17-1.33 × faster than the passive policy, and as fast as it beside
+busy processes.
 
 The thread count: :class:`ThreadChooser` is ``sphrun run``'s default (no ``--threads``): all cores,
 or one thread while one measures faster, probed between cycles as the run goes (the count never
@@ -35,7 +42,7 @@ from __future__ import annotations
 import os
 import sys
 
-DEFAULTS = {"OMP_WAIT_POLICY": "PASSIVE"}
+DEFAULTS = {"OMP_WAIT_POLICY": "PASSIVE", "GOMP_SPINCOUNT": "30000"}
 # variables that carry a user's own choice of layer or wait policy: any one of them set by the user
 # leaves the environment as it is
 USER_CHOICE = ("NUMBA_THREADING_LAYER", "OMP_WAIT_POLICY", "GOMP_SPINCOUNT", "KMP_BLOCKTIME", "KMP_LIBRARY")

@@ -144,8 +144,8 @@ def _print_check(rep: dict) -> None:
 @click.option("--threads", type=int, default=None,
               help="Numba threads, fixed (default: all cores, switching to one thread while one measures faster, "
                    "as on a busy machine; the results are the same bits at any count). sphrun starts the threads "
-                   "with OMP_WAIT_POLICY=PASSIVE unless you set a wait policy or layer yourself, so they sleep "
-                   "instead of spinning while they wait: bench/README.md, Threading.")
+                   "with OMP_WAIT_POLICY=PASSIVE and GOMP_SPINCOUNT=30000 unless you set a wait policy or layer "
+                   "yourself, so they spin briefly, then sleep while they wait: bench/README.md, Threading.")
 @click.option("--no-fields", is_flag=True, help="Write no field state at all (neither fields/ VTU nor the d3plot family; shape metrics then need a run with fields).")
 @click.option("--overwrite", is_flag=True,
               help="Replace a previous run's files in OUTDIR (only those its run.json lists; anything else "

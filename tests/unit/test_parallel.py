@@ -1,5 +1,5 @@
-"""sphrun's start-up threading choice (sphrun.parallel): OMP_WAIT_POLICY=PASSIVE by default, never over a
-user's own layer or wait policy, recorded with who set it (issue 16)."""
+"""sphrun's start-up threading choice (sphrun.parallel): OMP_WAIT_POLICY=PASSIVE and GOMP_SPINCOUNT=30000 by
+default, never over a user's own layer or wait policy, recorded with who set it (issue 16)."""
 
 import json
 import os
@@ -49,9 +49,10 @@ def test_the_layer_is_known_before_any_parallel_region_has_run():
 
 def test_configure_sets_the_passive_policy_only_where_the_user_chose_nothing():
     env = {}
-    assert parallel.configure(env) == ["OMP_WAIT_POLICY"]
-    assert env == {"OMP_WAIT_POLICY": "PASSIVE", parallel.MARK: "OMP_WAIT_POLICY"}
-    assert parallel.configure(env) == ["OMP_WAIT_POLICY"] and env[parallel.MARK] == "OMP_WAIT_POLICY"  # idempotent
+    both = ["OMP_WAIT_POLICY", "GOMP_SPINCOUNT"]
+    assert parallel.configure(env) == both
+    assert env == {"OMP_WAIT_POLICY": "PASSIVE", "GOMP_SPINCOUNT": "30000", parallel.MARK: "OMP_WAIT_POLICY,GOMP_SPINCOUNT"}
+    assert parallel.configure(env) == both and env[parallel.MARK] == "OMP_WAIT_POLICY,GOMP_SPINCOUNT"  # idempotent
     for name, value in (("OMP_WAIT_POLICY", "ACTIVE"), ("GOMP_SPINCOUNT", "300000"), ("KMP_BLOCKTIME", "200"),
                         ("NUMBA_THREADING_LAYER", "workqueue"), ("KMP_LIBRARY", "turnaround")):
         user = {name: value}
@@ -61,8 +62,10 @@ def test_configure_sets_the_passive_policy_only_where_the_user_chose_nothing():
 
 def test_a_fresh_process_gets_the_passive_policy_recorded_as_sphruns():
     r = _probe()
-    assert r["env"]["OMP_WAIT_POLICY"] == "PASSIVE" and r["env"][parallel.MARK] == "OMP_WAIT_POLICY"
-    assert r["effect"]["threading_env"] == {"OMP_WAIT_POLICY": {"value": "PASSIVE", "set_by": "sphrun"}}
+    assert r["env"]["OMP_WAIT_POLICY"] == "PASSIVE" and r["env"]["GOMP_SPINCOUNT"] == "30000"
+    assert r["env"][parallel.MARK] == "OMP_WAIT_POLICY,GOMP_SPINCOUNT"
+    assert r["effect"]["threading_env"] == {"OMP_WAIT_POLICY": {"value": "PASSIVE", "set_by": "sphrun"},
+                                            "GOMP_SPINCOUNT": {"value": "30000", "set_by": "sphrun"}}
     assert r["effect"]["threading_layer"] in ("omp", "tbb", "workqueue")  # loaded by the parallel call
     assert 1 <= r["effect"]["threads"] <= r["effect"]["max_threads"]
 
@@ -71,8 +74,8 @@ def test_a_fresh_process_gets_the_passive_policy_recorded_as_sphruns():
 def test_a_users_wait_policy_is_kept(name, value):
     r = _probe(**{name: value})
     assert r["env"][name] == value and r["env"][parallel.MARK] is None
-    if name != "OMP_WAIT_POLICY":
-        assert r["env"]["OMP_WAIT_POLICY"] is None  # sphrun added none beside the user's
+    other = "GOMP_SPINCOUNT" if name == "OMP_WAIT_POLICY" else "OMP_WAIT_POLICY"
+    assert r["env"][other] is None  # sphrun added none beside the user's
     assert r["effect"]["threading_env"] == {name: {"value": value, "set_by": "user"}}
 
 
