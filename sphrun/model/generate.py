@@ -184,10 +184,11 @@ def axis_frame(axis) -> np.ndarray:
     identity (e1 = +y, e2 = +z). Raises ValueError for a zero or non-finite axis.
     """
     a = _point("axis", axis)
-    norm = float(np.sqrt(a @ a))
-    if norm == 0.0 or not math.isfinite(norm):
+    big = float(np.max(np.abs(a)))
+    if big == 0.0 or not math.isfinite(big):
         raise ValueError(f"axis must be a non-zero vector, got {tuple(a.tolist())}")
-    a = a / norm
+    a = a / big  # scaled first: |a|² of an axis of 1e200 (or 1e-200) would overflow (underflow)
+    a = a / np.sqrt(a @ a)
     i = int(np.argmax(np.abs(a)))
     ref = np.zeros(3)
     ref[(i + 1) % 3] = 1.0

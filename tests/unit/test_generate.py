@@ -79,6 +79,14 @@ def test_axis_frame_plus_x_is_identity():
     assert np.array_equal(axis_frame((2.5, 0, 0)), np.eye(3))
 
 
+@pytest.mark.parametrize("scale", [1e200, 1e-200])
+def test_axis_frame_of_a_huge_or_tiny_axis_is_its_direction(scale):
+    """|a|² would overflow (or underflow to 0, a spurious "zero vector"); the direction is what counts."""
+    assert np.array_equal(axis_frame((scale, 0, 0)), np.eye(3))
+    F = axis_frame((scale, -2 * scale, 0.5 * scale))
+    np.testing.assert_allclose(F, axis_frame((1, -2, 0.5)), atol=1e-15)
+
+
 @pytest.mark.parametrize("axis", [(0, 0, 0), (0.0, 0.0, 0.0), (np.nan, 1, 0), (1, 2)])
 def test_axis_frame_rejects_bad_axis(axis):
     with pytest.raises(ValueError, match="axis"):
