@@ -18,7 +18,9 @@ building the deck) the command line prints one line and exits with 130.
   close). A signal arriving inside it is held back; when the block ends it is raised as
   KeyboardInterrupt (``deliver=True``, a step's output: the run then stops as interrupted) or only
   recorded (``deliver=False``, close: the run is ending anyway and keeps the stop reason it had).
-* :func:`received` — the name of the signal that ended the run (``"SIGTERM"``), or None.
+* :func:`received` — the name of the signal that ended the run (``"SIGTERM"``), or None;
+  :func:`interrupted` — whether an exception is such a stop (also when it came out wrapped); :func:`check`
+  raises it again where a callback swallowed it.
 
 Without :func:`install` (a thread other than the main one, an embedding program with its own
 handlers) :func:`critical` and :func:`received` change nothing.
@@ -99,6 +101,7 @@ def install():
             if signal.getsignal(signum) is _handler:
                 signal.signal(signum, old)
         _G.installed, _G.saved = False, {}
+        _G.reset()  # what fired belongs to the code that has finished
 
     return restore
 
@@ -128,6 +131,30 @@ def critical(deliver: bool = True):
         _G.fired = signum
         if deliver:
             raise KeyboardInterrupt(_name(signum))
+
+
+def interrupted(exc: BaseException) -> bool:
+    """Whether ``exc`` is the stop of an ending signal: a KeyboardInterrupt, or an exception that one became
+    on its way up (Python 3.11 wraps an exception raised in a class's ``__set_name__`` into a RuntimeError,
+    so a signal that lands while numba's type classes are being made arrives as "Error calling
+    __set_name__"), or any exception once the handler has fired."""
+    seen = set()
+    e: BaseException | None = exc
+    while e is not None and id(e) not in seen:
+        if isinstance(e, KeyboardInterrupt):
+            return True
+        seen.add(id(e))
+        e = e.__cause__ or e.__context__
+    return _G.fired is not None
+
+
+def check() -> None:
+    """Raise the KeyboardInterrupt of a signal that has fired but did not stop the code it landed in: raised
+    inside a callback or a destructor, Python prints "Exception ignored in ..." and goes on (seen: a SIGINT
+    inside importlib's module-lock callback while numba was imported, after which the run went to its end).
+    Called where the code can stop cleanly: after the start-up imports, between two cycles."""
+    if _G.installed and _G.fired is not None:
+        raise KeyboardInterrupt(_name(_G.fired))
 
 
 def received() -> str | None:

@@ -347,6 +347,11 @@ def _main(argv: list[str] | None) -> int:
         return 3
     except SystemExit as exc:  # run: the stop reason's exit code
         return int(exc.code or 0)
+    except Exception as exc:  # a signal's KeyboardInterrupt wrapped on its way up (signals.interrupted)
+        if not signals.interrupted(exc):
+            raise
+        click.echo("interrupted" + (f" ({signals.received()})" if signals.received() else ""), err=True)
+        return 130
     return 0
 
 

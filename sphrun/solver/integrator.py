@@ -294,6 +294,7 @@ class Integrator:
                     self._mid_cycle = True
                     stop = self.cycle(writers)
                     self._mid_cycle = False
+                _signals.check()  # one whose KeyboardInterrupt a callback swallowed
                 if stop is not None:
                     reason, message = stop
                     break

@@ -156,7 +156,12 @@ def test_a_signal_while_starting_gives_one_line_and_exit_130(warm, tmp_path, sig
         proc.kill()
         proc.communicate()
         pytest.skip("needs /proc")
-    wait_for(lambda: "llvmlite" in maps.read_text(), proc, what="numba being imported")
+    cmdline = Path(f"/proc/{proc.pid}/cmdline")
+    # the exec'd sphrun importing numba: between fork and exec the child is a copy of this pytest process,
+    # whose maps hold llvmlite too, and a signal it gets then is lost in the exec (seen once on a loaded
+    # machine: the run went on to the end, exit 0), so its command line must be sphrun's first
+    wait_for(lambda: b"\0sphrun\0run\0" in cmdline.read_bytes() and "llvmlite" in maps.read_text(), proc,
+             what="numba being imported")
     proc.send_signal(getattr(signal, sig))
     stdout, stderr = proc.communicate(timeout=20)
     lines = [ln for ln in stderr.splitlines() if ln.strip()]
@@ -186,6 +191,28 @@ def test_sigterm_and_sighup_raise_keyboardinterrupt_and_later_signals_are_ignore
     os.kill(os.getpid(), signal.SIGHUP)  # the run is stopping already: noted, not raised
     os.kill(os.getpid(), signal.SIGINT)
     time.sleep(0.05)
+
+
+def test_a_wrapped_keyboardinterrupt_is_still_the_signals_stop(monkeypatch):
+    """Seen once (1 in ~80 starts): SIGINT landed in a class's __set_name__ while numba was imported, and Python
+    3.11 turned the KeyboardInterrupt into "RuntimeError: Error calling __set_name__ ...": a traceback and exit
+    1 instead of one line and 130. The start-up and the command line now ask signals.interrupted."""
+
+    class Probe:
+        def __set_name__(self, owner, name):
+            raise KeyboardInterrupt("SIGINT")
+
+    monkeypatch.setattr(signals._G, "fired", None)  # no signal has fired (an earlier test's stays recorded)
+    with pytest.raises(BaseException) as info:
+        type("Holder", (), {"probe": Probe()})
+    exc = info.value
+    assert signals.interrupted(exc)
+    assert signals.interrupted(KeyboardInterrupt())
+    assert not signals.interrupted(RuntimeError("a real error"))  # no signal fired in this process
+    try:
+        raise ValueError("outer") from OSError("inner")
+    except ValueError as plain:
+        assert not signals.interrupted(plain)
 
 
 @POSIX
