@@ -15,18 +15,20 @@ when they load) and ``GOMP_SPINCOUNT=30000`` unless the user has set one of them
 variables that name a policy of their own (``KMP_BLOCKTIME``, ``KMP_LIBRARY``), or
 ``NUMBA_THREADING_LAYER``: a user's explicit choice is never overridden. GNU OpenMP (libgomp, the
 layer of Numba's wheels) takes its spin count from ``GOMP_SPINCOUNT`` over the policy, so its
-threads spin about 0.3-1 ms before they sleep: a sleeping thread costs 30-60 µs to wake on a
+threads spin about 0.2-1 ms before they sleep. A sleeping thread costs 30-60 µs to wake on a
 virtual machine (an empty region 50 µs passive, 1.7 µs spinning; bench/README.md), and a cycle
-starts a dozen regions with gaps of tens of µs between them, which this spin bridges, while a
-spin shorter than the scheduler's time slice stays harmless beside busy processes (100 000 spins,
-1-3 ms, were not). Intel OpenMP ignores ``GOMP_SPINCOUNT`` and stays passive. Where Numba's threads started before sphrun was
-imported (a notebook that ran parallel code first) it sets nothing: the policy is fixed by then.
+starts a dozen regions with gaps of tens of µs between them, which this spin bridges; a spin
+shorter than the scheduler's time slice stays harmless beside busy processes (100 000 spins,
+1-3 ms, were not). Intel OpenMP ignores ``GOMP_SPINCOUNT`` and stays passive.
+
+Where Numba's threads started before sphrun was imported (a notebook that ran parallel code first)
+it sets nothing: the policy is fixed by then.
 The measurements behind the choice are in bench/README.md ("Threading"): beside busy processes
 two threads with the default spin (300 000) ran at 0.05-0.35 × one thread, two passive ones mostly
 at 0.93-1.34 × (1.34 beside two busy helpers alone), in some windows at 0.51-0.63 ×: the static
-split of a region still waits for the thread that shares its core; on an idle Zen 5 the short
-spin runs the paper case 1.17-1.33 × faster than the passive policy, and as fast as it beside
-busy processes.
+split of a region still waits for the thread that shares its core. On a Zen 5 the short spin ran
+the paper case 1.17-1.8 × faster than the passive policy with no other process, and as fast as
+it beside busy ones.
 
 The thread count: :class:`ThreadChooser` is ``sphrun run``'s default (no ``--threads``): all cores,
 or one thread while one measures faster, probed between cycles as the run goes (the count never

@@ -334,9 +334,7 @@ def _main(argv: list[str] | None) -> int:
         click.echo(render_error(err), err=True)
         return err.exit_code
     except (click.exceptions.Abort, KeyboardInterrupt):
-        sig = signals.received()
-        click.echo("interrupted" + (f" ({sig})" if sig else ""), err=True)
-        return 130
+        return _interrupted()
     except click.ClickException as err:
         err.show()
         return 2
@@ -350,9 +348,15 @@ def _main(argv: list[str] | None) -> int:
     except Exception as exc:  # a signal's KeyboardInterrupt wrapped on its way up (signals.interrupted)
         if not signals.interrupted(exc):
             raise
-        click.echo("interrupted" + (f" ({signals.received()})" if signals.received() else ""), err=True)
-        return 130
+        return _interrupted()
     return 0
+
+
+def _interrupted() -> int:
+    """One line on stderr naming the signal, and the exit code of an interrupted command."""
+    sig = signals.received()
+    click.echo("interrupted" + (f" ({sig})" if sig else ""), err=True)
+    return 130
 
 
 def _entry() -> None:  # pragma: no cover - the former console script; now sphrun.__main__:main
